@@ -80,14 +80,19 @@ def run_cmd(case: Path, out: Path | None, jobs: int, quiet: bool, formats: str) 
         )
         sys.exit(2)
     start = time.perf_counter()
+    from eurocheck.outdir import OutputFolderError
+
     try:
         load_case(case)  # answer bad input at once, before the solvers are imported
-        from eurocheck.pipeline import default_out_dir, run_case, write_outputs
+        from eurocheck.pipeline import check_out_dir, run_case, write_outputs
 
+        out_dir = check_out_dir(case, out)  # never start an analysis whose outputs can't land
         with ProgressBar(err, quiet, "passages", delay_s=1.0) as bar:
             run = run_case(case, jobs=jobs, progress=bar.update if bar else None)
-        out_dir = out or default_out_dir(case)
         written = write_outputs(run, out_dir, wanted)
+    except OutputFolderError as exc:
+        err.print(f"eurocheck: {exc}; nothing was written.", markup=False)
+        sys.exit(2)
     except CaseError as exc:
         for problem in exc.problems:
             err.print(str(problem), markup=False)

@@ -14,7 +14,6 @@ import math
 import os
 import platform
 import shutil
-import tempfile
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -31,6 +30,7 @@ from eurocheck.case import Case, CaseError, Problem, case_input_table, load_case
 from eurocheck.checks import RuleSet, load_ruleset
 from eurocheck.checks import evaluate as checks
 from eurocheck.checks.context import CheckContext, FigureA23Table
+from eurocheck.outdir import check_output_folder, commit_output_folder, staging_folder
 from eurocheck.resources import rules_dir
 from eurocheck.response import ENVELOPE_COLUMNS, Response, StaticEffects
 from eurocheck.solvers.moving_force import solve_moving_force
@@ -42,7 +42,7 @@ from eurocheck.trains.catalogue import resolve_trains
 from eurocheck.trains.static_models import static_envelope
 from eurocheck.trains.train import Train
 
-__all__ = ["Run", "RunError", "run_case", "write_outputs"]
+__all__ = ["OUTPUT_FILES", "Run", "RunError", "check_out_dir", "run_case", "write_outputs"]
 
 #: Speed step of the refinement around resonant speeds [m/s]; the issue asks for ≤ 1 km/h.
 REFINE_STEP_MS = 1.0 / 3.6
@@ -688,17 +688,27 @@ def default_out_dir(case_path: Path) -> Path:
     return case_path.with_name(f"{case_path.stem}-results")
 
 
+#: Every file name a case run writes into its output folder.
+OUTPUT_FILES = ("results.json", "envelopes.csv", "report.pdf", "report.html")
+
+
+def check_out_dir(case_path: Path, out_dir: Path | None) -> Path:
+    """The output folder of a case run, refused (:class:`~eurocheck.outdir.OutputFolderError`)
+    when writing it could replace files eurocheck did not write; checked before the analysis."""
+    folder = out_dir if out_dir is not None else default_out_dir(case_path)
+    return check_output_folder(folder, OUTPUT_FILES, protect=[case_path])
+
+
 def write_outputs(run: Run, out_dir: Path, formats: Sequence[str] = OUTPUT_FORMATS) -> list[Path]:
     """Write the requested outputs atomically: all into a temporary folder, then moved into place.
 
-    On any error nothing is left behind (an existing ``out_dir`` is kept as it was).
+    Only files eurocheck wrote are ever replaced (:mod:`eurocheck.outdir`): a new folder, an
+    empty one, or one holding a previous run's outputs; anything else raises
+    :class:`~eurocheck.outdir.OutputFolderError` before a file is written. On any error nothing
+    is left behind (an existing ``out_dir`` is kept as it was).
     """
-    out_dir = Path(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=out_dir.parent))
-    umask = os.umask(0)
-    os.umask(umask)
-    tmp.chmod(0o777 & ~umask)  # mkdtemp makes it private; the output folder is an ordinary one
+    out_dir = check_out_dir(run.case_path, Path(out_dir))
+    tmp = staging_folder(out_dir)
     try:
         if "json" in formats:
             (tmp / "results.json").write_text(
@@ -712,16 +722,6 @@ def write_outputs(run: Run, out_dir: Path, formats: Sequence[str] = OUTPUT_FORMA
             from eurocheck.report import write_report
 
             write_report(run.results, run.responses, tmp, report_formats)
-        if out_dir.exists():
-            backup = out_dir.with_name(f".{out_dir.name}-old")
-            if backup.exists():
-                shutil.rmtree(backup)
-            out_dir.rename(backup)
-            tmp.rename(out_dir)
-            shutil.rmtree(backup)
-        else:
-            tmp.rename(out_dir)
-    except BaseException:
+        return commit_output_folder(tmp, out_dir, OUTPUT_FILES)
+    finally:
         shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    return sorted(out_dir.iterdir())

@@ -62,6 +62,7 @@ def study_cmd(
     from rich.console import Console
 
     from eurocheck.case import CaseError
+    from eurocheck.outdir import OutputFolderError
     from eurocheck.study.executors import ExecutorError
     from eurocheck.study.run import run_study
 
@@ -90,6 +91,9 @@ def study_cmd(
         sys.exit(2)
     except ExecutorError as exc:
         click.echo(f"eurocheck: {exc}", err=True)
+        sys.exit(2)
+    except OutputFolderError as exc:
+        click.echo(f"eurocheck: {exc}; nothing was written.", err=True)
         sys.exit(2)
     except KeyboardInterrupt:
         click.echo(

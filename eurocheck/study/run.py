@@ -27,6 +27,7 @@ from pathlib import Path
 import pandas as pd
 
 from eurocheck.case import CaseError, _si_unit_at
+from eurocheck.outdir import check_output_folder, mark_output_folder
 from eurocheck.study.executors import Executor, make_executor
 from eurocheck.study.grid import Cell, Grid, _loc, expand
 from eurocheck.study.spec import load_study
@@ -111,6 +112,18 @@ class StudySummary:
         return self.results[cols]
 
 
+#: Everything a study writes into its output folder (the only names a rerun may replace).
+STUDY_FILES = (
+    "study.yaml",
+    "cases",
+    "store",
+    "results.parquet",
+    "results.csv",
+    "comparison.csv",
+    "deck-acceleration.png",
+)
+
+
 def default_out_dir(study_path: Path) -> Path:
     """``STUDY-results/`` next to the study file."""
     return study_path.with_name(f"{study_path.stem}-results")
@@ -151,13 +164,23 @@ def run_study(
         For an invalid study file or invalid cells (every problem at once; nothing written).
     eurocheck.study.executors.ExecutorError
         When the executor cannot be used (nothing written).
+    eurocheck.outdir.OutputFolderError
+        When ``out`` is a file, holds the study file, or is a folder eurocheck did not write.
     """
     start = time.perf_counter()
     spec_path = Path(spec_path)
     study = load_study(spec_path)
     grid = expand(study)
     ex = make_executor(executor, jobs, scheduler) if isinstance(executor, str) else executor
-    out_dir = Path(out) if out is not None else default_out_dir(spec_path)
+    out_dir = check_output_folder(
+        Path(out) if out is not None else default_out_dir(spec_path),
+        STUDY_FILES,
+        protect=[spec_path],
+        kind="study",
+        legacy_requires="store",
+    )
+    out_dir.mkdir(parents=True, exist_ok=True)
+    mark_output_folder(out_dir, STUDY_FILES, "study")
 
     _write_text(out_dir / "study.yaml", spec_path.read_text(encoding="utf-8"))
     for cell in grid.cells:

@@ -52,7 +52,11 @@ def quick_run(quick_case: Path):
 def test_run_writes_the_contract_outputs(quick_run):
     proc, out = quick_run
     assert proc.returncode in (0, 1), proc.stderr
-    assert sorted(p.name for p in out.iterdir()) == ["envelopes.csv", "results.json"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        ".eurocheck-output",
+        "envelopes.csv",
+        "results.json",
+    ]
     results = json.loads((out / "results.json").read_text())
     for key in ("eurocheck_version", "case", "modes", "checks", "verdict"):
         assert key in results

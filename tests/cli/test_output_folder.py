@@ -1,0 +1,171 @@
+"""``--out``: eurocheck only ever replaces files it wrote itself (issue: no lost file).
+
+Every refusal comes before the analysis (exit 2, a message naming the folder, nothing written or
+moved); a run into its own previous output folder replaces exactly its own files.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from eurocheck.outdir import MARKER, OutputFolderError, check_output_folder
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "examples" / "simply-supported-20m.yaml"
+
+
+def run(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "eurocheck.cli", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=600,
+    )
+
+
+def tiny_case(folder: Path, name: str = "case.yaml") -> Path:
+    """The shipped 20 m example cut to one train and three speeds (a second's run)."""
+    text = EXAMPLE.read_text().replace("trains: [HSLM-A]", "trains: [HSLM-A1]")
+    text = text.replace(
+        "speeds: {min: 140 km/h, max: 360 km/h, step: 5 km/h}",
+        "speeds: {min: 200 km/h, max: 220 km/h, step: 10 km/h, refine: false}",
+    )
+    folder.mkdir(parents=True, exist_ok=True)
+    case = folder / name
+    case.write_text(text)
+    return case
+
+
+def snapshot(folder: Path) -> dict[str, bytes]:
+    return {
+        str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()
+    }
+
+
+@pytest.mark.parametrize("out", [".", "..", "{folder}"])
+def test_the_folder_holding_the_case_is_refused_and_kept(tmp_path: Path, out: str):
+    work = tmp_path / "work" / "project"
+    case = tiny_case(work)
+    (work / "notes.txt").write_text("mine")
+    before = snapshot(tmp_path)
+    proc = run(str(case), "--out", out.format(folder=work), "--format", "json", cwd=work)
+    assert proc.returncode == 2, proc.stderr
+    assert "case.yaml" in proc.stderr and "nothing was written" in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert snapshot(tmp_path) == before
+
+
+def test_an_existing_file_is_refused_and_not_renamed(tmp_path: Path):
+    case = tiny_case(tmp_path / "c")
+    target = tmp_path / "somefile"
+    target.write_text("precious")
+    proc = run(str(case), "--out", str(target), "--format", "json", cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "is an existing file" in proc.stderr
+    assert target.read_text() == "precious"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c", "somefile"]
+
+
+def test_a_foreign_non_empty_folder_is_refused(tmp_path: Path):
+    case = tiny_case(tmp_path / "c")
+    other = tmp_path / "thesis"
+    other.mkdir()
+    (other / "chapter1.tex").write_text("x")
+    (other / "results.json").write_text("{}")  # even with one of our names among them
+    before = snapshot(tmp_path)
+    proc = run(str(case), "--out", str(other), "--format", "json", cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "did not write" in proc.stderr and "chapter1.tex" in proc.stderr
+    assert snapshot(tmp_path) == before
+
+
+def test_own_folder_is_replaced_and_only_its_files(tmp_path: Path):
+    case = tiny_case(tmp_path / "c")
+    out = tmp_path / "out"
+    proc = run(str(case), "--out", str(out), "--format", "json,csv", "--quiet", cwd=tmp_path)
+    assert proc.returncode in (0, 1), proc.stderr
+    marker = json.loads((out / MARKER).read_text())
+    assert marker["files"] == ["envelopes.csv", "results.json"]
+    (out / "my-notes.txt").write_text("keep me")
+    first = (out / "results.json").stat().st_mtime_ns
+    # a second run with fewer formats: its own stale csv goes, the user's notes stay
+    proc = run(str(case), "--out", str(out), "--format", "json", "--quiet", cwd=tmp_path)
+    assert proc.returncode in (0, 1), proc.stderr
+    assert sorted(p.name for p in out.iterdir()) == sorted([MARKER, "my-notes.txt", "results.json"])
+    assert (out / "my-notes.txt").read_text() == "keep me"
+    assert (out / "results.json").stat().st_mtime_ns >= first
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".out")]  # no staging left
+
+
+def test_an_empty_folder_and_a_new_nested_folder_are_used(tmp_path: Path):
+    case = tiny_case(tmp_path / "c")
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    for out in (empty, tmp_path / "a" / "b"):
+        proc = run(str(case), "--out", str(out), "--format", "json", "--quiet", cwd=tmp_path)
+        assert proc.returncode in (0, 1), proc.stderr
+        assert (out / "results.json").is_file()
+
+
+def test_refusal_comes_before_the_analysis(tmp_path: Path):
+    """A refused folder costs no analysis: the answer comes in well under the run's time."""
+    case = tiny_case(tmp_path / "c")
+    case.write_text(case.read_text().replace("trains: [HSLM-A1]", "trains: [HSLM-A]"))
+    proc = run(str(case), "--out", str(case), "--format", "json", cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "passages" not in proc.stderr
+
+
+def test_legacy_folder_of_only_eurocheck_names_is_recognised(tmp_path: Path):
+    legacy = tmp_path / "old-results"
+    legacy.mkdir()
+    for name in ("results.json", "report.pdf"):
+        (legacy / name).write_text("old")
+    assert check_output_folder(legacy, ("results.json", "report.pdf")) == legacy.resolve()
+    (legacy / "x.txt").write_text("user")
+    with pytest.raises(OutputFolderError):
+        check_output_folder(legacy, ("results.json", "report.pdf"))
+
+
+def test_a_marker_of_another_kind_or_with_paths_gives_no_licence(tmp_path: Path):
+    folder = tmp_path / "f"
+    folder.mkdir()
+    (folder / "data.csv").write_text("user")
+    (folder / MARKER).write_text(json.dumps({"kind": "study", "files": ["data.csv"]}))
+    with pytest.raises(OutputFolderError):
+        check_output_folder(folder, ("results.json",), kind="case")
+    # a crafted marker listing a path outside the folder is never followed
+    from eurocheck.outdir import commit_output_folder
+
+    outside = tmp_path / "outside.txt"
+    outside.write_text("keep")
+    (folder / MARKER).write_text(json.dumps({"kind": "case", "files": ["../outside.txt"]}))
+    staging = tmp_path / "stage"
+    staging.mkdir()
+    (staging / "results.json").write_text("{}")
+    commit_output_folder(staging, folder, ("results.json",))
+    assert outside.read_text() == "keep"
+    assert (folder / "data.csv").read_text() == "user"
+
+
+def test_study_out_refuses_a_foreign_folder(tmp_path: Path):
+    study = ROOT / "examples" / "study-additional-damping.yaml"
+    other = tmp_path / "mine"
+    other.mkdir()
+    (other / "study.yaml").write_text("my own study")
+    proc = subprocess.run(
+        [sys.executable, "-m", "eurocheck.cli", "study", str(study), "--out", str(other)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=600,
+    )
+    assert proc.returncode == 2, proc.stderr
+    assert (other / "study.yaml").read_text() == "my own study"
+    assert "did not write" in proc.stderr
