@@ -305,13 +305,25 @@ def check_speed_range(context: CheckContext, response: Response, ruleset: RuleSe
             reason="the response lists no speeds",
         )
     tol = 1e-6
-    problems = []
+    factor = rule.param("design_speed_factor")
+    # (value, limit, message) of each bound the speeds miss; the first one is shown as the
+    # finding's value against its limit, so the numbers printed are those of a failing bound
+    misses: list[tuple[float, float, str]] = []
     if speeds[0] > lo_k + tol:
-        problems.append(f"the lowest speed {speeds[0]:g} km/h is above v_min = {lo_k:g} km/h")
+        misses.append(
+            (
+                float(speeds[0]),
+                lo_k,
+                f"the lowest speed {speeds[0]:g} km/h is above v_min = {lo_k:g} km/h",
+            )
+        )
     if speeds[-1] < hi_k - tol:
-        factor = rule.param("design_speed_factor")
-        problems.append(
-            f"the highest speed {speeds[-1]:g} km/h is below {factor:g} × V = {hi_k:g} km/h"
+        misses.append(
+            (
+                float(speeds[-1]),
+                hi_k,
+                f"the highest speed {speeds[-1]:g} km/h is below {factor:g} × V = {hi_k:g} km/h",
+            )
         )
     details: dict[str, Any] = {
         "speeds_min_kmh": float(speeds[0]),
@@ -322,20 +334,21 @@ def check_speed_range(context: CheckContext, response: Response, ruleset: RuleSe
     if speeds.size > 1:
         details["largest_step_kmh"] = float(np.max(np.diff(speeds)))
     details["resonant_speeds"] = _resonant(context, response, (v_lo, v_hi), speeds, ruleset)
-    reason = (
-        "; ".join(problems)
-        if problems
-        else (
+    if misses:
+        value, limit, _ = misses[0]
+        reason = "; ".join(m for _, _, m in misses)
+    else:
+        value, limit = float(speeds[-1]), hi_k
+        reason = (
             f"speeds {speeds[0]:g}–{speeds[-1]:g} km/h cover {lo_k:g}–{hi_k:g} km/h "
             "(the speed step is not fixed by the CEN text)"
         )
-    )
     return make_finding(
         rule,
-        "fail" if problems else "pass",
+        "fail" if misses else "pass",
         response.model,
-        value=float(speeds[-1]),
-        limit=hi_k,
+        value=value,
+        limit=limit,
         unit="km/h",
         reason=reason,
         governing=gov,

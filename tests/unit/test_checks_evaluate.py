@@ -358,3 +358,24 @@ def test_deck_acceleration_info_when_figure_6_9_needs_no_dynamic_analysis(rules)
     f = by_id(fs)["en1990-a2.deck-acceleration[moving-force]"]
     assert f.status == "info" and f.details["status_if_required"] == "fail"
     assert f.required is False and "not required" in f.reason
+
+
+def test_speed_range_failure_shows_the_bound_that_fails(rules):
+    """EN 1991-2 6.4.6.2(1): speeds 150–400 km/h on a 300 km/h line cover 1.2·V = 360 km/h but
+    start above v_min = 40 m/s = 144 km/h; the finding's value and limit are that lower bound,
+    not the (satisfied) upper one."""
+    r = mf_response(speeds=(150.0, 200.0, 300.0))
+    r.envelopes.loc[r.envelopes["speed_kmh"] == 300.0, "speed_kmh"] = 400.0
+    r.info["speeds_kmh"] = [150.0, 200.0, 400.0]
+    f = by_id(evaluate_checks(ctx(max_line_speed_ms=300 / 3.6), [r], rules))[
+        "en1991-2.speed-range[moving-force]"
+    ]
+    assert f.status == "fail"
+    assert f.value == pytest.approx(150.0) and f.limit == pytest.approx(144.0)
+    assert "above v_min" in f.reason and "below" not in f.reason
+    # the upper bound missing alone: its numbers are shown
+    f = by_id(evaluate_checks(ctx(max_line_speed_ms=300 / 3.6), [mf_response()], rules))[
+        "en1991-2.speed-range[moving-force]"
+    ]
+    assert f.status == "fail" and f.value == pytest.approx(300.0)
+    assert f.limit == pytest.approx(360.0)
