@@ -11,16 +11,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from eurocheck.checks import load_ruleset
 from eurocheck.checks.context import CheckContext
 from eurocheck.checks.evaluate import evaluate_checks, verdict
 from eurocheck.checks.finding import Finding
 from eurocheck.response import ENVELOPE_COLUMNS, Modes, Response, StaticEffects
-
-
-@pytest.fixture(scope="module")
-def rules():
-    return load_ruleset()
 
 
 def envelope(model: str, rows: list[dict]) -> pd.DataFrame:

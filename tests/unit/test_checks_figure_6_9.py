@@ -48,11 +48,6 @@ CASES = [
 ]  # fmt: skip
 
 
-@pytest.fixture(scope="module")
-def rules():
-    return load_ruleset()
-
-
 @pytest.mark.parametrize(("case", "context", "required", "conservative", "text"), CASES,
                          ids=[c[0] for c in CASES])  # fmt: skip
 def test_figure_6_9_branches(rules, case, context, required, conservative, text):

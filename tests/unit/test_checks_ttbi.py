@@ -20,11 +20,6 @@ from eurocheck.response import StaticEffects
 from .test_checks_evaluate import by_id, ctx, mf_response, ttbi_response
 
 
-@pytest.fixture(scope="module")
-def rules():
-    return load_ruleset()
-
-
 def test_wheel_unloading_from_filtered_force(rules):
     # Q = Q0 (1 − 0.5 sin(2π·2t)) + 0.3 Q0 sin(2π·150t): the 150 Hz part is removed by the 20 Hz
     # low-pass, so min Q_f = 0.5 Q0 → ΔQ/Q0 = 0.5 (the raw signal would give 0.8)

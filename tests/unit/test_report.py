@@ -8,8 +8,6 @@ The reports are rendered once per module (PDF rendering is slow) from the synthe
 from __future__ import annotations
 
 import re
-import shutil
-import subprocess
 from html.parser import HTMLParser
 from pathlib import Path
 from types import SimpleNamespace
@@ -22,7 +20,7 @@ pytest.importorskip("weasyprint")
 
 from eurocheck.report import write_report  # noqa: E402
 from eurocheck.report.render import STATUS_TEXT, VERDICT_TEXT, finding_display  # noqa: E402
-from tests.fixtures.pdf_pages import page_ink  # noqa: E402
+from tests.fixtures.pdf_pages import page_ink, render_pages  # noqa: E402
 from tests.fixtures.report_case import multi_case, simple_case  # noqa: E402
 
 
@@ -313,15 +311,12 @@ def test_html_structure_snapshot(simple: SimpleNamespace, multi: SimpleNamespace
     assert _structure(multi.html) == SNAPSHOT_MULTI
 
 
-@pytest.mark.skipif(
-    shutil.which("pdftoppm") is None, reason="pdftoppm (poppler-utils) not installed"
-)
 def test_cover_and_results_pages_are_not_blank(simple: SimpleNamespace, tmp_path: Path) -> None:
     results_page = next(
         i for i, t in enumerate(simple.pages, start=1) if re.search(r"4\.\d Model: moving-force", t)
     )
     for page in (1, results_page):
-        ink = page_ink(simple.out / "report.pdf", page, tmp_path, dpi=40)
+        ink = page_ink(simple.out / "report.pdf", page, dpi=40)
         assert ink > (0.01 if page == 1 else 0.04), (page, ink)
 
 
@@ -338,22 +333,11 @@ def test_long_tables_repeat_their_header(tmp_path: Path) -> None:
     assert len(with_header) >= 2
 
 
-@pytest.mark.skipif(
-    shutil.which("pdftoppm") is None, reason="pdftoppm (poppler-utils) not installed"
-)
 def test_nothing_runs_into_the_right_margin(report: SimpleNamespace, tmp_path: Path) -> None:
     """Wide tables or figures would print into the 18 mm right margin (or off the page)."""
-    from PIL import Image
-
-    subprocess.run(
-        ["pdftoppm", "-r", "30", "-png", str(report.out / "report.pdf"), str(tmp_path / "m")],
-        check=True,
-        timeout=60,
-    )
-    pages = sorted(tmp_path.glob("m*.png"))
+    pages = render_pages(report.out / "report.pdf", dpi=30)
     assert len(pages) == len(report.pages)
-    for png in pages:
-        im = Image.open(png).convert("L")
+    for number, im in enumerate(pages, start=1):
         w, h = im.size
         margin = im.crop((int(w * 193 / 210), int(h * 0.08), w, int(h * 0.92)))
-        assert sum(margin.histogram()[:180]) == 0, png.name
+        assert sum(margin.histogram()[:180]) == 0, f"page {number}"

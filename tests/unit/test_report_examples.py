@@ -7,7 +7,6 @@ value and status in the summary, a plausible page count, and pages that are not 
 from __future__ import annotations
 
 import re
-import shutil
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -66,15 +65,12 @@ def test_page_count_and_one_results_section_per_model(example: SimpleNamespace) 
         assert re.search(rf"4\.\d+ Model: {re.escape(r.model)}", text), r.model
 
 
-@pytest.mark.skipif(
-    shutil.which("pdftoppm") is None, reason="pdftoppm (poppler-utils) not installed"
-)
 def test_cover_and_first_results_page_have_ink(example: SimpleNamespace, tmp_path: Path) -> None:
     results_page = next(
         i for i, t in enumerate(example.pages, start=1) if re.search(r"4\.\d+ Model: ", t)
     )
     for page in (1, results_page):
-        dark = page_ink(example.out / "report.pdf", page, tmp_path, dpi=30)
+        dark = page_ink(example.out / "report.pdf", page, dpi=30)
         assert dark > 0.01, (page, dark)
 
 

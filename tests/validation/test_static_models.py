@@ -12,7 +12,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from eurocheck.checks import load_ruleset
 from eurocheck.trains import Train, hslm_b
 from eurocheck.trains.static_models import (
     InfluenceArrays,
@@ -23,11 +22,6 @@ from eurocheck.trains.static_models import (
 
 L = 20.0  # span [m]
 EI = 1.0e10  # bending stiffness [N m^2]
-
-
-@pytest.fixture(scope="module")
-def rs():
-    return load_ruleset()
 
 
 def w_ss(a, x, span=L, ei=EI):
@@ -59,8 +53,8 @@ def simply_supported(points, dx=0.05):
     return InfluenceArrays(x, pts, w_ss(a, p), m_ss(a, p), shear, rot)
 
 
-def lm71_numbers(rs):
-    r = rs["en1991-2.lm71"]
+def lm71_numbers(rules):
+    r = rules["en1991-2.lm71"]
     return (
         r.param("Q_vk"),
         round(r.param("axle_count")),
@@ -70,7 +64,7 @@ def lm71_numbers(rs):
     )
 
 
-def test_lm71_midspan_moment_by_hand(rs):
+def test_lm71_midspan_moment_by_hand(rules):
     """LM71 on a simply supported span L = 20 m: largest mid-span moment.
 
     Hand calculation (moment influence line at mid-span: a triangle of height L/4 = 5 m, area
@@ -89,15 +83,15 @@ def test_lm71_midspan_moment_by_hand(rs):
     The influence line is exactly piecewise linear on the grid (its kink at 10 m is a grid
     point), and the placement is exact for such lines, so only round-off remains: rel 1e-9.
     """
-    Q, n, a, q, gap = lm71_numbers(rs)
+    Q, n, a, q, gap = lm71_numbers(rules)
     assert (Q, n, a, q, gap) == pytest.approx((250e3, 4, 1.6, 80e3, 0.8))  # the hand numbers
-    fx = lm71_effects(simply_supported([10.0]), rs)
+    fx = lm71_effects(simply_supported([10.0]), rules)
     assert fx.moment_max_nm == pytest.approx(6075.2e3, rel=1e-9)
     assert fx.moment_min_nm == pytest.approx(0.0, abs=1e-6)
     assert fx.load_model == "LM71"
 
 
-def test_lm71_deflection_vs_brute_force(rs):
+def test_lm71_deflection_vs_brute_force(rules):
     """LM71 on L = 20 m: largest deflection vs an independent brute force.
 
     Reference: for every first-axle position s (0.01 m steps) and every point x (0.05 m
@@ -111,9 +105,9 @@ def test_lm71_deflection_vs_brute_force(rs):
     0.05 m grid points (error ~ dx^2/8 |w''| / w ~ 1e-5), the brute force samples s every
     0.01 m (an error quadratic in the step at a smooth maximum, ~1e-6).
     """
-    Q, n, a, q, gap = lm71_numbers(rs)
+    Q, n, a, q, gap = lm71_numbers(rules)
     xs = np.arange(9.0, 11.0 + 1e-9, 0.05)
-    fx = static_envelope(simply_supported(np.linspace(0, L, 401)), "LM71", rs, [L])
+    fx = static_envelope(simply_supported(np.linspace(0, L, 401)), "LM71", rules, [L])
     aa = np.linspace(0.0, L, 10001)
     W = w_ss(aa[:, None], xs[None, :])  # (n_a, n_x)
     cum = np.concatenate(
@@ -133,15 +127,15 @@ def test_lm71_deflection_vs_brute_force(rs):
     assert udl_only < fx.deflection_max_m[0] < udl_only + Q * n * L**3 / (48 * EI)
 
 
-def test_lm71_absolute_moment_vs_brute_force(rs):
+def test_lm71_absolute_moment_vs_brute_force(rules):
     """The largest moment anywhere (not only at mid-span) vs a brute force over points (0.05 m)
     and positions (0.01 m), with the triangle influence line integrated in closed form.
     It must exceed the mid-span value 6075.2 kN m (the peak sits under an axle off mid-span).
     Tolerance 1e-5: the brute force misses the optimum by at most one 0.01 m step on a line
     of slope ~ 250 kN m/m (~ 2.5 kN m ~ 4e-4 absolute, far less at the kinks it hits exactly)."""
-    Q, n, a, q, gap = lm71_numbers(rs)
+    Q, n, a, q, gap = lm71_numbers(rules)
     xs = np.arange(5.0, 15.0 + 1e-9, 0.05)
-    fx = static_envelope(simply_supported(xs), "LM71", rs, [L])
+    fx = static_envelope(simply_supported(xs), "LM71", rules, [L])
 
     def tri_integral(lo, hi, x):  # integral of the moment IL at x from lo to hi (within [0, L])
         def F(t):  # antiderivative of m_ss(t, x) in t
@@ -164,15 +158,15 @@ def test_lm71_absolute_moment_vs_brute_force(rs):
     assert fx.moment_max_nm == pytest.approx(best, rel=1e-5)
 
 
-def test_sw2_full_span_closed_form(rs):
+def test_sw2_full_span_closed_form(rules):
     """SW/2 (a = 25 m > L) on L = 20 m loads the whole span: M = q L^2/8, V = q L/2,
     w = 5 q L^4/(384 EI), end rotation q L^3/(24 EI) (Roark Table 8.1). Moment and shear
     influence lines are linear, so those are exact (1e-9); deflection and rotation influence
     lines are cubic, linearly interpolated on 0.05 m: 1e-4."""
-    r = rs["en1991-2.sw2"]
+    r = rules["en1991-2.sw2"]
     q = r.param("q_vk")
     assert r.param("a") > L
-    fx = static_envelope(simply_supported(np.linspace(0, L, 81)), "SW/2", rs, [L])
+    fx = static_envelope(simply_supported(np.linspace(0, L, 81)), "SW/2", rules, [L])
     assert fx.moment_max_nm == pytest.approx(q * L**2 / 8, rel=1e-9)
     assert fx.shear_max_n == pytest.approx(q * L / 2, rel=1e-9)
     assert fx.deflection_max_m[0] == pytest.approx(5 * q * L**4 / (384 * EI), rel=1e-4)
@@ -212,7 +206,7 @@ def mb_udl(lo, hi):
     return -(s1 + s2) / (2 * (L1 + L2))
 
 
-def test_sw2_two_span_hogging_three_moment(rs):
+def test_sw2_two_span_hogging_three_moment(rules):
     """SW/2 on a two-span continuous beam (2 x 30 m): largest hogging moment at the middle
     support vs the three-moment equation with the UDL load terms in closed form, maximised by a
     brute-force scan of the block position (0.005 m steps).
@@ -224,14 +218,14 @@ def test_sw2_two_span_hogging_three_moment(rs):
     linearly on a 0.05 m grid (the loaded areas are then trapezoid sums, relative error
     ~ dx^2/12 |g''|/|g| ~ 2e-6, as observed); the scan, at a smooth optimum, errs by O(step^2).
     """
-    r = rs["en1991-2.sw2"]
+    r = rules["en1991-2.sw2"]
     q, a, c = r.param("q_vk"), r.param("a"), r.param("c")
     x = np.linspace(0.0, L1 + L2, 1201)
     g = mb_influence(x)[:, None]
     il = InfluenceArrays(
         x, np.array([L1]), np.zeros_like(g), g, np.zeros_like(g), np.zeros((x.size, 2))
     )
-    fx = static_envelope(il, "SW/2", rs, [L1, L2])
+    fx = static_envelope(il, "SW/2", rules, [L1, L2])
     s = np.arange(-(2 * a + c), L1 + L2, 0.005)
     mb = q * (mb_udl(s, s + a) + mb_udl(s + a + c, s + 2 * a + c))
     ref = float(mb.min())
@@ -240,21 +234,21 @@ def test_sw2_two_span_hogging_three_moment(rs):
     assert fx.moment_max_nm == pytest.approx(0.0, abs=1e-6)  # the M_B line has one sign
 
 
-def test_alpha_applies_to_lm71_and_sw0_only(rs):
+def test_alpha_applies_to_lm71_and_sw0_only(rules):
     """EN 1991-2 6.3.2(3)P: alpha multiplies LM71 and SW/0, not SW/2 (rule
     en1991-2.classification-factor). The effects are linear in the loads: exact to 1e-12."""
     il = simply_supported(np.linspace(0, L, 41))
     for model in ("LM71", "SW/0"):
-        one = static_envelope(il, model, rs, [L])
-        scaled = static_envelope(il, model, rs, [L], alpha=1.33)
+        one = static_envelope(il, model, rules, [L])
+        scaled = static_envelope(il, model, rules, [L], alpha=1.33)
         assert scaled.moment_max_nm == pytest.approx(1.33 * one.moment_max_nm, rel=1e-12)
-    one = static_envelope(il, "SW/2", rs, [L])
-    scaled = static_envelope(il, "SW/2", rs, [L], alpha=1.33)
-    if "en1991-2.classification-factor" in rs:
+    one = static_envelope(il, "SW/2", rules, [L])
+    scaled = static_envelope(il, "SW/2", rules, [L], alpha=1.33)
+    if "en1991-2.classification-factor" in rules:
         assert scaled.moment_max_nm == pytest.approx(one.moment_max_nm, rel=1e-12)
         assert "not applied" in scaled.notes
     with pytest.raises(ValueError, match="LM71, SW/0 or SW/2"):
-        static_envelope(il, "LM72", rs, [L])
+        static_envelope(il, "LM72", rules, [L])
 
 
 def test_train_two_axles_by_hand():
@@ -270,17 +264,17 @@ def test_train_two_axles_by_hand():
     assert fx.deflection_max_m[0] == pytest.approx(w.max(), rel=1e-4)
 
 
-def test_train_hslm_b_shear_by_hand(rs):
+def test_train_hslm_b_shear_by_hand(rules):
     """HSLM-B (N = 10, d = 3 m) on L = 20 m: the largest end shear has the first axle at the
     support and the following axles at 3, 6, ..., 18 m: V = P sum (L - 3k)/L, k = 0..6
     = P (7 - 63/20) = 3.85 P (triangle influence line of the reaction; exact: 1e-9)."""
-    t = hslm_b(rs, 10, 3.0)
-    p = rs.param("en1991-2.hslm-b", "P")
+    t = hslm_b(rules, 10, 3.0)
+    p = rules.param("en1991-2.hslm-b", "P")
     fx = train_static_envelope(simply_supported([0.0, 10.0]), t, [L])
     assert fx.shear_max_n == pytest.approx(3.85 * p, rel=1e-9)
 
 
-def test_with_fe_influence_lines(rs):
+def test_with_fe_influence_lines(rules):
     """The same two hand/three-moment results from the FE influence lines of
     ``eurocheck.structure`` (exact for Euler-Bernoulli beams): LM71 mid-span moment on 20 m,
     6075.2 kN m (derived above), and SW/2 hogging on 2 x 30 m, -15976.0 kN m (three-moment
@@ -291,13 +285,15 @@ def test_with_fe_influence_lines(rs):
     pin = structure.Support.pinned
     beam = structure.build_beam([L], [EI], [1.0e4], [pin(), pin()])
     il = structure.influence_lines(beam, np.linspace(0.0, L, 401), np.array([10.0]))
-    assert static_envelope(il, "LM71", rs, [L]).moment_max_nm == pytest.approx(6075.2e3, rel=1e-6)
+    assert static_envelope(il, "LM71", rules, [L]).moment_max_nm == pytest.approx(
+        6075.2e3, rel=1e-6
+    )
     beam = structure.build_beam([L1, L2], [EI], [1.0e4], [pin(), pin(), pin()])
     x = np.linspace(0.0, L1 + L2, 1201)
     il = structure.influence_lines(beam, x, np.array([L1]))
-    r = rs["en1991-2.sw2"]
+    r = rules["en1991-2.sw2"]
     q, a, c = r.param("q_vk"), r.param("a"), r.param("c")
     s = np.arange(-(2 * a + c), L1 + L2, 0.005)
     ref = float((q * (mb_udl(s, s + a) + mb_udl(s + a + c, s + 2 * a + c))).min())
-    fx = static_envelope(il, "SW/2", rs, [L1, L2])
+    fx = static_envelope(il, "SW/2", rules, [L1, L2])
     assert fx.moment_min_nm == pytest.approx(ref, rel=1e-5)
