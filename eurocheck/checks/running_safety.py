@@ -11,7 +11,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy import signal
 
 from eurocheck.checks.common import compare, governing_of, has_column, make_finding
 from eurocheck.checks.finding import Finding
@@ -46,6 +45,8 @@ def lowpass(t_s: np.ndarray, x: np.ndarray, f_c_hz: float, order: int = 4) -> np
     fs = 1.0 / dt
     if f_c_hz >= fs / 2:
         return np.asarray(x, dtype=float).copy()
+    from scipy import signal  # 1 s to import: only when a signal is filtered
+
     sos = signal.butter(order, f_c_hz, btype="lowpass", fs=fs, output="sos")
     return signal.sosfiltfilt(sos, np.asarray(x, dtype=float))
 

@@ -13,7 +13,6 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from scipy import signal
 
 from eurocheck.checks.common import KMH, make_finding
 from eurocheck.checks.context import CheckContext
@@ -65,6 +64,8 @@ def bandpass(
         )
     if x[-1] - x[0] < lam_hi:
         raise ValueError(f"profile length {x[-1] - x[0]:g} m is shorter than λ_max = {lam_hi:g} m")
+    from scipy import signal  # 1 s to import: only when a signal is filtered
+
     sos = signal.butter(
         order, [1.0 / lam_hi, 1.0 / lam_lo], btype="bandpass", fs=1.0 / step, output="sos"
     )
