@@ -405,6 +405,20 @@ def check_hslm_selection(
     )
 
 
+def _formula_rows(rule: Any, **columns: np.ndarray) -> np.ndarray:
+    """A rule's formula over whole columns at once; a formula that cannot take arrays (an
+    overlay's conditional expression) is evaluated element by element."""
+    try:
+        out = np.asarray(rule.formula(**columns), dtype=float)
+        if out.shape == next(iter(columns.values())).shape:
+            return out
+    except (ValueError, TypeError):
+        pass
+    return np.frompyfunc(
+        lambda *a: rule.formula(**dict(zip(columns, a, strict=True))), len(columns), 1
+    )(*columns.values()).astype(float)
+
+
 def check_design_load_effect(
     context: CheckContext, responses: Sequence[Response], ruleset: RuleSet, effect: str
 ) -> Finding:
@@ -430,17 +444,22 @@ def check_design_load_effect(
             or n0 is None
         ):
             continue
-        for _, row in r.envelopes.iterrows():
-            y, p = as_float(row[stat_col]), as_float(row[phi_col])
-            if y is None or p is None:
-                continue
-            v = float(row["speed_kmh"])
-            if v not in phi2_at:
-                phi2_at[v] = en1991_2.phi_double_prime(v / KMH, df["L_phi_m"], n0, ruleset)
-            p2 = phi2_at[v]
-            val = rule.formula(phi_dyn=p, phi_double_prime=p2, y_stat=y)
-            if best is None or val > best[0]:
-                best = (val, r, row, p2)
+        env = r.envelopes
+        y = pd.to_numeric(env[stat_col], errors="coerce").to_numpy(float)
+        p = pd.to_numeric(env[phi_col], errors="coerce").to_numpy(float)
+        v = env["speed_kmh"].to_numpy(float)
+        ok = np.isfinite(y) & np.isfinite(p)
+        if not ok.any():
+            continue
+        for speed in np.unique(v[ok]):
+            if speed not in phi2_at:
+                phi2_at[speed] = en1991_2.phi_double_prime(speed / KMH, df["L_phi_m"], n0, ruleset)
+        p2 = np.array([phi2_at.get(s, np.nan) for s in v])
+        val = _formula_rows(rule, phi_dyn=p, phi_double_prime=p2, y_stat=y)
+        val = np.where(ok, val, -np.inf)
+        i = int(np.argmax(val))  # the first of equal maxima, as the row loop kept
+        if best is None or val[i] > best[0]:
+            best = (float(val[i]), r, env.iloc[i], float(p2[i]))
     static = _static_route(context, df, effect, ruleset)
     if best is None:
         why = (
