@@ -1,6 +1,7 @@
 # EN 13848-5 - Railway applications - Track - Track geometry quality - Part 5: geometric quality
-# levels (plain line). criteria.md 3: the wavelength bands are [S]; the limit values (AL, IL,
-# IAL and the standard-deviation ranges) are RECALLED [R] and are NOT encoded as limits. The
+# levels (plain line). The wavelength bands are as known from the standard, not confirmed against
+# its licensed text; the limit values (AL, IL, IAL and the standard-deviation ranges) are
+# RECALLED (uncertain) and are NOT encoded as limits. The
 # recalled ranges are kept as orientation tables only (never used for a classification); the
 # classification uses the limits the user supplies in an overlay (rule longitudinal-level-limits).
 standard: EN 13848-5
@@ -12,7 +13,9 @@ rules:
     title: Wavelength bands of the longitudinal level
     provenance: recommended
     evidence: S
-    source: "criteria.md 3: D1 = 3-25 m, D2 = 25-70 m, D3 = 70-150 m (D3 for V > 230 km/h)."
+    source: >-
+      Recommended value as known from EN 13848-5 (EN 13848-1 definitions), not confirmed against
+      the licensed text: D1 = 3-25 m, D2 = 25-70 m, D3 = 70-150 m (D3 for V > 230 km/h).
     params:
       D1: [3 m, 25 m]
       D2: [25 m, 70 m]
@@ -23,8 +26,8 @@ rules:
     provenance: user
     evidence: R
     source: >-
-      Not encoded: criteria.md 3 has only recalled ranges [R] (see longitudinal-level-recalled);
-      D2/D3 values [X]. Supply the rows from the licensed EN 13848-5 (or the infrastructure
+      Not encoded: only recalled, uncertain ranges are known (see longitudinal-level-recalled);
+      D2/D3 values were not found in any public source. Supply the rows from the licensed EN 13848-5 (or the infrastructure
       manager's rules) in an overlay; until then the classification is not assessed.
     table:
       columns: {band: "", v_max: km/h, AL: mm, IL: mm, IAL: mm}
@@ -35,8 +38,8 @@ rules:
     provenance: recommended
     evidence: R
     source: >-
-      criteria.md 3: ranges as recalled for EN 13848-5:2008+A1:2010, D1, mean-to-peak; NOT
-      verified. Range as recalled, user must confirm. Shown in findings for orientation only;
+      Recalled, uncertain: ranges as recalled for EN 13848-5:2008+A1:2010, D1, mean-to-peak; NOT
+      verified against the licensed text. Range as recalled, user must confirm. Shown in findings for orientation only;
       never used as a limit.
     table:
       columns: {v_max: km/h, AL_low: mm, AL_high: mm, IL_low: mm, IL_high: mm, IAL: mm}
@@ -52,7 +55,8 @@ rules:
     provenance: recommended
     evidence: R
     source: >-
-      criteria.md 3: standard deviation over a 200 m window, ranges as recalled [R]; NOT verified.
+      Recalled, uncertain: standard deviation over a 200 m window, ranges as recalled for the
+      informative annex of EN 13848-5; NOT verified against the licensed text.
       Range as recalled, user must confirm. Orientation only; never used as a limit.
     params:
       window: 200 m

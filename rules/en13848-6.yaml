@@ -1,6 +1,6 @@
 # EN 13848-6 - Railway applications - Track - Track geometry quality - Part 6: characterisation
 # of track geometry quality (track quality index, quality classes A-E).
-# criteria.md 3: the class boundaries were NOT found [X]; none is encoded.
+# The class boundaries were NOT found in any public source; none is encoded.
 standard: EN 13848-6
 edition: "2014"
 title: Railway applications - Track - Track geometry quality - Characterisation of track geometry quality
@@ -11,7 +11,7 @@ rules:
     provenance: user
     evidence: X
     source: >-
-      criteria.md 3: class boundaries not found [X]. Supply rows (class, v_max, sd_max, the
+      The class boundaries were not found in any public source. Supply rows (class, v_max, sd_max, the
       largest standard deviation of the class, ascending) in an overlay; until then the class is
       not assessed. The window is that of rule en13848-5.standard-deviation-recalled unless the
       overlay sets 'window'.

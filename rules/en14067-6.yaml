@@ -10,8 +10,9 @@ rules:
     provenance: recommended
     evidence: R
     source: >-
-      criteria.md 4.2: characteristic wind curves are defined at dQ/Q0 = 0.90, the mean over the
-      wheels of the most critical running gear; filter and averaging details [X]. Shown as a
+      Recalled, uncertain (not confirmed against the licensed EN 14067-6): characteristic wind
+      curves are defined at dQ/Q0 = 0.90, the mean over the wheels of the most critical running
+      gear; the filter and averaging details were not found. Shown as a
       reference level only, never used as the limit. Range as recalled: the user must confirm.
     params:
       reference: 0.9

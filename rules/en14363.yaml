@@ -1,6 +1,7 @@
 # EN 14363 - Railway applications - Testing and simulation for the acceptance of running
 # characteristics of railway vehicles (running safety, track loading), as used by TTBI studies.
-# criteria.md 4.1: ALL values here are [S]/[R] - nothing is confirmed against the standard, and
+# ALL values here are recommended values as known from EN 14363 / UIC 518 or recalled, uncertain
+# ones - nothing is confirmed against the licensed text of the standard, and
 # EN 14363 does not fix a wheel-unloading limit for bridges. The limits are configurable
 # (overlay) and every one names its source; a user with the text confirms or overrides them.
 standard: EN 14363
@@ -13,11 +14,12 @@ rules:
     provenance: recommended
     evidence: R
     source: >-
-      criteria.md 4.1: 0.6 is the EN 14363 twisted-track value and the Chinese TB wheel-load
-      reduction limit; 0.8 is a higher transient value of Japanese/Chinese practice; 0.9 is the
-      EN 14067-6 crosswind level (rule en14067-6.wheel-unloading). The 20 Hz low-pass filter is the
-      usual basis of TTBI papers [R]. Range as recalled: the user must confirm the limit for the
-      project (set 'limit' in an overlay).
+      Recalled, uncertain (not confirmed against the licensed EN 14363): 0.6 is the EN 14363
+      twisted-track value and the Chinese TB wheel-load reduction limit; 0.8 is a higher transient
+      value of Japanese/Chinese practice; 0.9 is the EN 14067-6 crosswind level (rule
+      en14067-6.wheel-unloading). The 20 Hz low-pass filter is the usual basis of TTBI papers
+      (recalled, uncertain). Range as recalled: the user must confirm the limit for the project
+      (set 'limit' in an overlay).
     params:
       limit: 0.6
       reference_transient: 0.8
@@ -28,9 +30,10 @@ rules:
     provenance: user
     evidence: R
     source: >-
-      criteria.md 4.1: Q_lim = 90 kN + Q0 capped by speed class (about 200 / 190 / 180 / 170 /
-      160 kN) is recalled [R] and NOT encoded; give Q_lim in an overlay (params: {Q_lim: ... kN}).
-      Until then the check is not assessed. The force is the 20 Hz low-pass filtered one.
+      Q_lim = 90 kN + Q0 capped by speed class (about 200 / 190 / 180 / 170 / 160 kN) is recalled
+      from EN 14363 / UIC 518, uncertain, and NOT encoded; give Q_lim in an overlay (params:
+      {Q_lim: ... kN}). Until then the check is not assessed. The force is the 20 Hz low-pass
+      filtered one.
     params:
       Q_lim: null
     expects: {Q_lim: N}
@@ -40,8 +43,11 @@ rules:
     provenance: user
     evidence: X
     source: >-
-      criteria.md 4.1 and 6: no limit on contact-loss duration is known [X]; the count and
-      durations are reported (info). Give max_duration in an overlay to make it a pass/fail check.
+      No limit on contact-loss duration was found in any public source (neither in EN 14363 as
+      known nor in the public abstracts of Arvidsson, Andersson & Karoumi, "Train running safety
+      on non-ballasted bridges", Int. J. Rail Transportation, and Arvidsson & Andersson, TRITA-BKN
+      Report 165, KTH, 2017); the count and durations are reported (info). Give max_duration in an
+      overlay to make it a pass/fail check.
     params:
       max_duration: null
     expects: {max_duration: s}

@@ -10,8 +10,10 @@ rules:
     provenance: recommended
     evidence: S
     source: >-
-      criteria.md 1.5.4: modes up to the greater of 30 Hz, 1.5 x the fundamental frequency of the
-      member and the frequency of its third mode.
+      Recommended value as known from EN 1990 A2.4.4.2.1(4)P, not confirmed against the licensed
+      text: modes up to the greater of 30 Hz, 1.5 x the fundamental frequency of the member and
+      the frequency of its third mode. Corroborated only indirectly: A. Andersson's KTH BeamDyn
+      (addeKTH/BeamDyn) uses fmax = 30 Hz by default.
     params:
       f_min: 30 Hz
       n0_factor: 1.5
@@ -22,9 +24,11 @@ rules:
     provenance: recommended
     evidence: S, V1
     source: >-
-      criteria.md 2.1: gamma_bt = 3.5 m/s**2 for ballasted track [S]; gamma_df = 5 m/s**2 for
-      direct-fastened decks [V1: Arvidsson, Andersson & Karoumi, IJRT, "the Eurocode bridge deck
-      acceleration limit for non-ballasted bridges is 5 m/s2"]. Checked on the unfactored HSLM/RT
+      gamma_bt = 3.5 m/s**2 for ballasted track is the recommended value as known from the
+      standard, not confirmed against the licensed text; gamma_df = 5 m/s**2 for direct-fastened
+      decks is found in one public source: the abstract of Arvidsson, Andersson & Karoumi, "Train
+      running safety on non-ballasted bridges", Int. J. Rail Transportation ("the Eurocode bridge
+      deck acceleration limit for non-ballasted bridges is 5 m/s2"). Checked on the unfactored HSLM/RT
       dynamic result (no alpha, no Phi, no phi''/2), one track loaded, frequencies up to the
       frequency-cutoff rule. A nationally determined parameter.
     params:
@@ -36,8 +40,9 @@ rules:
     provenance: recommended
     evidence: S
     source: >-
-      criteria.md 2.3: delta <= L/600 under the classified vertical load LM71 ("+" SW/0, SW/2)
-      x Phi x alpha, per span. Not confirmed against the text; a nationally determined parameter.
+      Recommended value as known from EN 1990 A2.4.4.2.3(1), not confirmed against the licensed
+      text: delta <= L/600 under the classified vertical load LM71 ("+" SW/0, SW/2) x Phi x alpha,
+      per span. A nationally determined parameter.
     params:
       span_ratio: 600
   deck-twist:
@@ -45,7 +50,10 @@ rules:
     title: Deck twist over 3 m (gauge 1.435 m)
     provenance: recommended
     evidence: S
-    source: "criteria.md 2.2: t1 4.5, t2 3.0, t3 1.5 mm/3 m by speed; total twist 7.5 mm/3 m. Needs a transverse (3D) model."
+    source: >-
+      Recommended values as known from EN 1990 A2.4.4.2.2, Table A2.7, not confirmed against the
+      licensed text: t1 4.5, t2 3.0, t3 1.5 mm/3 m by speed; total twist 7.5 mm/3 m. Needs a
+      transverse (3D) model.
     params:
       t1: 4.5 mm
       t2: 3.0 mm
@@ -59,7 +67,10 @@ rules:
     title: Horizontal rotation of the deck end and change of track radius
     provenance: recommended
     evidence: S
-    source: "criteria.md 2.4: Table A2.8 as recalled with good confidence, not confirmed; r = L**2 / (8 delta_h). Needs a lateral model."
+    source: >-
+      Recommended values as known from EN 1990 A2.4.4.2.4(2): Table A2.8 as recalled with good
+      confidence, not confirmed against the licensed text; r = L**2 / (8 delta_h). Needs a lateral
+      model.
     table:
       columns: {v_max: km/h, rotation: rad, r_single: m, r_multi: m}
       rows:
@@ -71,7 +82,9 @@ rules:
     title: First lateral natural frequency of a span
     provenance: recommended
     evidence: S
-    source: "criteria.md 2.4: f_h >= f_h0 = 1.2 Hz. A 2D vertical model has no lateral modes."
+    source: >-
+      Recommended value as known from EN 1990 A2.4.4.2.4(3), not confirmed against the licensed
+      text: f_h >= f_h0 = 1.2 Hz. A 2D vertical model has no lateral modes.
     params:
       f_h0: 1.2 Hz
   comfort-levels:
@@ -80,7 +93,8 @@ rules:
     provenance: recommended
     evidence: S
     source: >-
-      criteria.md 2.5: very good 1.0, good 1.3, acceptable 2.0 m/s**2. The level required is the
+      Recommended values as known from EN 1990 A2.4.4.3.1, Table A2.9, not confirmed against the
+      licensed text: very good 1.0, good 1.3, acceptable 2.0 m/s**2. The level required is the
       client's choice (param required_level; default very-good, change it with an overlay). b_v is
       a peak car-body acceleration from a vehicle-bridge interaction (TTBI) analysis, A2.4.4.3.3.
     params:
@@ -97,8 +111,9 @@ rules:
     provenance: recommended
     evidence: S
     source: >-
-      criteria.md 2.5: the Figure A2.3 curve points were not found [X]; the curve must be supplied
-      as a table (digitised from the licensed EN 1990). Modifiers as known [S]: divide L/delta by
+      The Figure A2.3 curve points were not found in any public source (no public digitisation is
+      known); the curve must be supplied as a table (digitised from the licensed EN 1990).
+      Modifiers as known from EN 1990 A2.4.4.3.2, not confirmed against the licensed text: divide L/delta by
       b_v for other comfort levels; x0.9 for continuous decks; x0.7 for one span, two simply
       supported spans or two continuous spans; L/delta >= 600; L <= 120 m. delta from LM71 x Phi,
       alpha = 1.0, one track loaded.

@@ -1,8 +1,11 @@
 # EN 1991-2:2003 Eurocode 1 - Actions on structures - Part 2: Traffic loads on bridges.
-# Provenance: "confirmed" = agreed by two or more independent public sources (criteria.md [V2]);
+# Provenance: "confirmed" = agreed by two or more independent public sources (evidence V2);
 # "recommended" = the recommended value as known from the standard, not confirmed against its
-# text (criteria.md [S], [C] or [V1]); a user with the licensed text confirms or overrides it
+# licensed text (evidence S, C or V1); a user with the licensed text confirms or overrides it
 # with an overlay (rules/annexes/ or the case's own overlay file).
+# Evidence: V2 = agreed by two or more independent public sources; V1 = found in one public
+# source; C = supported by a consistency calculation; S = recommended value as known from the
+# standard, not confirmed against the licensed text; R = recalled, uncertain; X = not found.
 standard: EN 1991-2
 edition: "2003"
 title: Eurocode 1 - Actions on structures - Part 2 - Traffic loads on bridges
@@ -13,9 +16,11 @@ rules:
     provenance: confirmed
     evidence: V2
     source: >-
-      criteria.md 1.5.1: R. Karoumi's HSLMA.m (prEN 1991-2:2002 final draft p. 83), A. Andersson's
-      KTH BeamDyn trainloads.js and michalzeg/TrainLoad agree on the table and the geometry.
-      EN 1991-2:2024 numbers it Table 8.4 / Figure 8.12.
+      Agreed by independent public sources: R. Karoumi's HSLMA.m (2003, "prEN 1991-2:2002 final
+      draft p. 83"; repository Kawkabi1/HSR_Bridge_dynamic, file MATLAB_FEM/HSLMA.m) and
+      A. Andersson's KTH BeamDyn (repository addeKTH/BeamDyn, file trainloads.js) give the same
+      table and geometry; the HSLM-A builder of michalzeg/TrainLoad uses the same power-car
+      spacing 0/3/11/3 m and the 3.525 m gap. EN 1991-2:2024 numbers it Table 8.4 / Figure 8.12.
     note: >-
       Power car axles at 0, 3, 14, 17 m; 3.525 m to the first end-coach axle; end coach, N
       intermediate coaches of length D on N+1 Jacobs bogies of axle spacing d; end coach; the
@@ -44,9 +49,11 @@ rules:
     provenance: recommended
     evidence: V1
     source: >-
-      criteria.md 1.5.1: P = 170 kN as coded in michalzeg/TrainLoad HSLMBBuilder.ts; the
-      structure is as known from the standard. The Figure 6.14 curves N(L) and d(L) were not
-      found publicly, so N and d must be given in the case file (analysis.hslm_b).
+      P = 170 kN is found in one public source: it is hard-coded in michalzeg/TrainLoad,
+      HSLMBBuilder.ts. The structure (N point forces P at a uniform spacing d) is as known from
+      EN 1991-2 6.4.6.1.1(4), not confirmed against the licensed text. The Figure 6.14 curves N(L)
+      and d(L) were not found in any public source, so N and d must be given in the case file
+      (analysis.hslm_b).
     params:
       P: 170 kN
   lm71:
@@ -89,7 +96,9 @@ rules:
     title: Range of speeds for the dynamic analysis
     provenance: recommended
     evidence: S
-    source: "criteria.md 1.5.2: speeds from 40 m/s up to the maximum design speed, 1.2 x the maximum line speed."
+    source: >-
+      Recommended value as known from EN 1991-2 6.4.6.2(1), not confirmed against the licensed
+      text: speeds from 40 m/s up to the maximum design speed, 1.2 x the maximum line speed.
     params:
       v_min: 40 m/s
       design_speed_factor: 1.2
@@ -98,7 +107,9 @@ rules:
     title: Resonant speeds v_i = n0 * lambda_i, lambda_i = d / i
     provenance: recommended
     evidence: S
-    source: "criteria.md 1.5.2: lambda_i = d/i with d the regular spacing of axle groups, i = 1, 2, 3, 4."
+    source: >-
+      Recommended value as known from EN 1991-2 6.4.6.2(2), eq. (6.9), not confirmed against the
+      licensed text: lambda_i = d/i with d the regular spacing of axle groups, i = 1, 2, 3, 4.
     params:
       i_max: 4
   damping:
@@ -107,9 +118,12 @@ rules:
     provenance: recommended
     evidence: V1
     source: >-
-      criteria.md 1.5.3: rows as implemented by a public Julia function ec1damping(material, L,
-      deck_type); as known from the standard. L is the span (the largest span of a continuous deck,
-      a choice of this tool recorded in the finding).
+      Found in one public source: the rows as implemented by a public Julia function
+      ec1damping(material, L, deck_type); otherwise as known from EN 1991-2 6.4.6.3.1(2), Table 6.6,
+      not confirmed against the licensed text. The README of
+      doshiipoojaa03/Dynamic-Assessment-of-Rail-Bridge cites its damping default as "EN1991-2:2003,
+      Clause 6.4.6.3 (2)". L is the span (the largest span of a continuous deck, a choice of this
+      tool recorded in the finding).
     formulas:
       steel:
         formula: "0.5 + 0.125 * (20 - L) if L < 20 else 0.5"
@@ -136,7 +150,9 @@ rules:
     title: Additional damping from vehicle-bridge interaction, zeta_total = zeta + delta_zeta
     provenance: recommended
     evidence: S
-    source: "criteria.md 1.5.3; for spans L < 30 m and moving-force models only."
+    source: >-
+      Recommended value as known from EN 1991-2 6.4.6.3.1(3), eq. (6.12), (6.13), Figure 6.15, not
+      confirmed against the licensed text; for spans L < 30 m and moving-force models only.
     params:
       L_max: 30 m
     applies:
@@ -151,9 +167,10 @@ rules:
     provenance: recommended
     evidence: S
     source: >-
-      criteria.md 1.1: the decision elements of Figure 6.9 are known from the standard [S]; the box
-      wiring is [R]. Supporting text [V1]: Ellobody, Finite Element Analysis and Design of Steel and
-      Steel-Concrete Composite Bridges, Fig. 3.15.
+      The decision elements of Figure 6.9 are as known from EN 1991-2 6.4.4, not confirmed against
+      the licensed text; the wiring of the boxes is recalled, uncertain. Supporting text in one
+      public source: E. Ellobody, Finite Element Analysis and Design of Steel and Steel-Concrete
+      Composite Bridges, Fig. 3.15.
     note: >-
       Encoded branches: V <= v_limit and continuous -> no dynamic analysis (with the provisos of
       note 5); V <= v_limit, simply supported, n0 within Figure 6.10 -> no dynamic analysis;
@@ -161,7 +178,8 @@ rules:
       required; torsion n_T <= torsion_ratio * n0 -> required; Annex F (v/n0)lim is not encoded
       (values not public) -> required. Uncertain wiring, answered conservatively and said so in
       the finding: V <= v_limit, simply supported, n0 outside the limits -> required. Node E
-      (L >= long_span and n0 within the limits -> no dynamic analysis) is [R]; it is applied only
+      (L >= long_span and n0 within the limits -> no dynamic analysis) is recalled, uncertain; it
+      is applied only
       if an overlay sets apply_long_span_branch: true. The UK NA replaces the chart (Figures
       NA.12/NA.13) and is not encoded.
     params:
@@ -175,9 +193,9 @@ rules:
     provenance: recommended
     evidence: S, C
     source: >-
-      criteria.md 1.2: formulas as known from the standard [S], supported by the continuity of the
-      lower branches at L = 20 m (4.000 / 4.0025 Hz) [C]. L is the span for simply supported
-      bridges and L_phi for other types.
+      Formulas as known from EN 1991-2 6.4.4, Figure 6.10, not confirmed against the licensed
+      text; supported by a consistency calculation: the lower branches are continuous at L = 20 m
+      (4.000 / 4.0025 Hz). L is the span for simply supported bridges and L_phi for other types.
     params:
       L_min: 4 m
       L_max: 100 m
@@ -196,9 +214,10 @@ rules:
     provenance: confirmed
     evidence: V2
     source: >-
-      criteria.md 1.2: pont.ist ("Natural frequency of a simply supported bridge", quotes the NOTE
-      and eq. 6.3) and Ellobody eq. (3.19). delta_0 is the mid-span deflection under permanent
-      actions (short-term modulus for concrete).
+      Agreed by two independent public sources: pont.ist, "Natural frequency of a simply supported
+      bridge" (quotes EN 1991-2 6.4.4 NOTE 8 and eq. 6.3), and E. Ellobody, Finite Element Analysis
+      and Design of Steel and Steel-Concrete Composite Bridges, eq. (3.19). delta_0 is the mid-span
+      deflection under permanent actions (short-term modulus for concrete).
     formula: "17.75 / sqrt(delta_0)"
     inputs: {delta_0: mm}
     unit: Hz
@@ -208,8 +227,9 @@ rules:
     provenance: recommended
     evidence: S, C
     source: >-
-      criteria.md 1.3: as known from the standard [S]; the cap 1.67 is reached at L_phi = 3.6 m
-      (1.668) [C]. Phi multiplies LM71, SW/0 and SW/2 in a static analysis; it is not applied to
+      As known from EN 1991-2 6.4.5.2(3), eq. (6.4), not confirmed against the licensed text;
+      supported by a consistency calculation: the cap 1.67 is reached at L_phi = 3.6 m (1.668).
+      Phi multiplies LM71, SW/0 and SW/2 in a static analysis; it is not applied to
       HSLM or real trains in a dynamic analysis.
     formula: "1.44 / (sqrt(L_phi) - 0.2) + 0.82"
     inputs: {L_phi: m}
@@ -221,8 +241,8 @@ rules:
     provenance: recommended
     evidence: S, C
     source: >-
-      criteria.md 1.3: as known from the standard [S]; the cap 2.00 is reached at L_phi = 3.6 m
-      [C]. If neither Phi is specified, Phi3 is used (param default_maintenance).
+      As known from EN 1991-2 6.4.5.2(3), eq. (6.5), not confirmed against the licensed text;
+      supported by a consistency calculation: the cap 2.00 is reached at L_phi = 3.6 m. If neither Phi is specified, Phi3 is used (param default_maintenance).
     formula: "2.16 / (sqrt(L_phi) - 0.2) + 0.73"
     inputs: {L_phi: m}
     unit: ""
@@ -235,7 +255,8 @@ rules:
     provenance: recommended
     evidence: S
     source: >-
-      criteria.md 1.3: Phi_red = Phi - (h - 1.00)/10 >= 1.0, h the cover including ballast to the
+      As known from EN 1991-2 6.4.5.2(2), eq. (6.6), not confirmed against the licensed text:
+      Phi_red = Phi - (h - 1.00)/10 >= 1.0, h the cover including ballast to the
       top of the sleeper. Applied to the concrete constructions listed in 'applies'; filler-beam
       decks are not reduced (a conservative choice of this tool; arches are not modelled).
     params:
@@ -252,7 +273,8 @@ rules:
     provenance: recommended
     evidence: S
     source: >-
-      criteria.md 1.3, Table 6.2 key cases [S] (exact wording and case numbers [R]): simply
+      Key cases of Table 6.2 as known from EN 1991-2 6.4.5.3, not confirmed against the licensed
+      text (the exact wording and case numbers are recalled, uncertain): simply
       supported main girders: L_phi = span; continuous over n spans: L_phi = k * L_m with
       L_m = mean span, k from the table (n >= 5 uses the last row), and L_phi >= max L_i.
       Other cases (frames, arches, hangers, cross girders, local elements) are not encoded:
@@ -270,9 +292,10 @@ rules:
     provenance: recommended
     evidence: S, C
     source: >-
-      criteria.md 1.4: as known from the standard [S]; K/(1 - K + K^4) at K = 0.76 is 1.3249,
-      continuous with the 1.325 plateau [C]; the BeamDyn README value 0.016 at K = 0.0156 agrees
-      [V1]. n0 is the bridge frequency (or a Figure 6.10 bound).
+      As known from EN 1991-2 Annex C, eq. (C.3), (C.4), not confirmed against the licensed text;
+      supported by a consistency calculation (K/(1 - K + K^4) at K = 0.76 is 1.3249, continuous
+      with the 1.325 plateau) and by one public source: the README of A. Andersson's KTH BeamDyn
+      (addeKTH/BeamDyn) gives the Annex C value 0.016 at K = 0.0156. n0 is the bridge frequency (or a Figure 6.10 bound).
     formulas:
       K:
         formula: "v / (2 * L_phi * n0)"
@@ -287,7 +310,9 @@ rules:
     title: Track-irregularity component phi'' of the dynamic factor
     provenance: recommended
     evidence: S
-    source: "criteria.md 1.4: as known from the standard; phi'' >= 0."
+    source: >-
+      Recommended value as known from EN 1991-2 Annex C, eq. (C.5), (C.6), not confirmed against
+      the licensed text; phi'' >= 0.
     formulas:
       alpha:
         formula: "v / 22 if v <= 22 else 1.0"
@@ -303,7 +328,9 @@ rules:
     title: Dynamic factor 1 + phi of a real train
     provenance: recommended
     evidence: S
-    source: "criteria.md 1.4: careful maintenance 1 + phi' + 0.5 phi''; standard maintenance 1 + phi' + phi''."
+    source: >-
+      As known from EN 1991-2 Annex C, eq. (C.1), (C.2), not confirmed against the licensed text:
+      careful maintenance 1 + phi' + 0.5 phi''; standard maintenance 1 + phi' + phi''.
     formulas:
       careful:
         formula: "1 + phi_prime + 0.5 * phi_double_prime"
@@ -317,7 +344,8 @@ rules:
     provenance: recommended
     evidence: S
     source: >-
-      criteria.md 1.5.1: HSLM applies to interoperable lines with V > v_hslm. Simply supported,
+      As known from EN 1991-2 6.4.6.1.1, Table 6.4, not confirmed against the licensed text:
+      HSLM applies to interoperable lines with V > v_hslm. Simply supported,
       L < L_split: HSLM-B; L >= L_split: the critical Universal Train of Annex E (not encoded:
       values not public, so all ten HSLM-A trains are required as the fallback). Continuous or
       complex: HSLM-A1..A10 and, for L < L_split, HSLM-B.
@@ -337,8 +365,9 @@ rules:
     provenance: recommended
     evidence: S, V1
     source: >-
-      criteria.md 1.5.5: as known from the standard [S]; KTH BeamDyn dynamicfactor.js forms it the
-      same way, per train and speed [V1]. Computed by the solvers (envelope columns phi_dyn,
+      As known from EN 1991-2 6.4.6.5(3), eq. (6.14), not confirmed against the licensed text; one
+      public source forms it the same way, per train and speed: A. Andersson's KTH BeamDyn
+      (addeKTH/BeamDyn), file dynamicfactor.js. Computed by the solvers (envelope columns phi_dyn,
       phi_dyn_moment).
   design-load-effect:
     clause: "6.4.6.5(3), eq. (6.15)"
@@ -346,7 +375,8 @@ rules:
     provenance: recommended
     evidence: S
     source: >-
-      criteria.md 1.5.5: the more unfavourable of (1 + phi'dyn + phi''/2) x (HSLM or RT) and
+      As known from EN 1991-2 6.4.6.5(3), eq. (6.15), not confirmed against the licensed text: the
+      more unfavourable of (1 + phi'dyn + phi''/2) x (HSLM or RT) and
       Phi x (LM71 "+" SW/0) including alpha; phi'' from Annex C eq. (C.5) with n0 and L_phi of the
       structure. "+" is read here as the more unfavourable of LM71 and SW/0 (SW/0 for continuous
       decks only).

@@ -1,8 +1,8 @@
 # EXAMPLE overlay - NOT a real national annex.
 # It shows how a national annex changes nationally determined parameters of EN 1990 A2 and
 # EN 1991-2. The values below are illustrative only and come from no national annex: no copy of
-# a national annex was available (criteria.md 2 lists which clauses are NDPs, from the Finnish
-# NA's clause list, without values). Do not use it for design. Select it with
+# a national annex was available (which clauses are NDPs is known from the public clause list of
+# the Finnish NA to EN 1990-A2, scribd mirror, without values). Do not use it for design. Select it with
 # `rules: {annex: example-na}` in a case, or `eurocheck rules --annex example-na`.
 overlay: "EXAMPLE national annex (illustrative, not a real NA)"
 provenance: user
