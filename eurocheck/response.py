@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-#: Columns every envelope table has (DESIGN.md output contract); more may follow.
+#: Columns every envelope table has (``envelopes.csv``, docs/user-guide.md); more may follow.
 ENVELOPE_COLUMNS = (
     "model",
     "train",

@@ -29,7 +29,7 @@ TRACKS = ("ballasted", "ballastless")
 class FigureA23Table:
     """EN 1990 A2.4.4.3.2, Figure A2.3: user-supplied curve values of the maximum L/δ.
 
-    The curves were not found publicly (criteria.md §2.5, [X]); a user digitises them from the
+    The curves were not found in any public source; a user digitises them from the
     licensed EN 1990 and gives them here. One curve per speed, each sampled at the same spans,
     for b_v = 1.0 m/s² and three or more successive simply supported spans.
 

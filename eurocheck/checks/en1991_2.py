@@ -305,7 +305,7 @@ def dynamic_analysis_required(context: CheckContext, ruleset: RuleSet) -> Decisi
                 True,
             )
         path.append(
-            "the Figure 6.9 wiring of this branch is not confirmed (criteria.md [R]); "
+            "the Figure 6.9 wiring of this branch is not confirmed (recalled, uncertain); "
             "answered conservatively"
         )
         return Decision(
@@ -338,7 +338,7 @@ def dynamic_analysis_required(context: CheckContext, ruleset: RuleSet) -> Decisi
             return Decision(False, "no dynamic analysis required (node E, set by overlay)", path)
         path.append(f"E: not met ({text})")
     else:
-        path.append("E: not applied (criteria.md [R]; an overlay may switch it on)")
+        path.append("E: not applied (recalled, uncertain; an overlay may switch it on)")
     nT = context.torsional_frequency_hz
     ratio = rule.param("torsion_ratio")
     if nT is None:

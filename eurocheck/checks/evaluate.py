@@ -84,7 +84,7 @@ def check_dynamic_analysis_required(context: CheckContext, ruleset: RuleSet) -> 
     reason = d.reason
     if d.conservative:
         reason += (
-            ". Answered conservatively: a branch of Figure 6.9 is uncertain (criteria.md [R]) "
+            ". Answered conservatively: a branch of Figure 6.9 is uncertain (recalled wiring) "
             "or an input is unknown"
         )
     reason += (
@@ -189,7 +189,7 @@ def check_annex_c(
         reason=(
             f"at V = {v * KMH:g} km/h, L_Φ = {L_phi:.4g} m, n0 = {n0:.4g} Hz: K = {K:.4g}, "
             f"φ′ = {p1:.4g}, φ″ = {p2:.4g} ({context.track_maintenance} maintenance); Annex C "
-            "is for real trains at V ≤ 200 km/h with n0 within Figure 6.10 (criteria.md [R])"
+            "is for real trains at V ≤ 200 km/h with n0 within Figure 6.10 (recalled, uncertain)"
         ),
         required=False,
         details={"K": K, "phi_prime": p1, "phi_double_prime": p2, "L_phi_m": L_phi, "n0_hz": n0},
@@ -780,8 +780,8 @@ def check_comfort_deflection(
             rule,
             "not-assessed",
             required=required,
-            reason="the Figure A2.3 curve values are not encoded (not found publicly, criteria.md "
-            "[X]); supply a digitised table in the case to use this route",
+            reason="the Figure A2.3 curve values are not encoded (not found in any public "
+            "source); supply a digitised table in the case to use this route",
         )
     se = context.static_effects
     if "LM71" not in se:

@@ -10,7 +10,7 @@ A rule file holds one standard::
         clause: "6.4.6.3.1(2), Table 6.6"
         title: Lower limit of the damping ratio
         provenance: recommended   # confirmed | recommended | user
-        evidence: S               # criteria.md tag(s): V2, V1, C, S, R, X ("S, C" for several)
+        evidence: S               # tag(s): V2, V1, C, S, R, X ("S, C" for several), see below
         source: where the value comes from
         note: how the rule is applied, what is not encoded
         params: {name: "30 Hz", other: 1.2, list: [0 m, 3 m]}
@@ -23,7 +23,10 @@ A rule file holds one standard::
         expects: {Q_lim: N}       # the dimension of a parameter shipped as null (user-supplied)
 
 Quantities are converted to SI floats on loading; the text as written is kept for the report.
-Unknown keys are errors. Provenance: ``confirmed`` needs evidence V2; ``recommended`` is the
+Unknown keys are errors. Evidence: V2 = agreed by two or more independent public sources, V1 =
+found in one public source, C = supported by a consistency calculation, S = recommended value
+as known from the standard, not confirmed against the licensed text, R = recalled, uncertain,
+X = not found in any public source. Provenance: ``confirmed`` needs evidence V2; ``recommended`` is the
 value as known from the standard (S, C, V1, or R with a "user must confirm" note); ``user``
 means the value comes from the user (an overlay). Overlays (national annexes in
 ``rules/annexes/``, the user's files) are applied by :func:`eurocheck.checks.overlay.apply_overlays`.

@@ -1,6 +1,6 @@
 """Running safety from a vehicle–bridge interaction (TTBI) run: EN 14363 / EN 14067-6 indices.
 
-The indices of a 2D vertical model (criteria.md 4.1): the wheel-unloading ratio ΔQ/Q0 from the
+The indices of a 2D vertical model (EN 14363 / UIC 518 as known): the wheel-unloading ratio ΔQ/Q0 from the
 low-pass filtered wheel–rail force, the maximum wheel force against Q_lim, and contact loss.
 :func:`wheel_force_indices` computes them from a force time history (for a TTBI solver to fill
 its envelope columns); :func:`check_running_safety` turns envelope columns into findings.
@@ -28,7 +28,7 @@ def lowpass(t_s: np.ndarray, x: np.ndarray, f_c_hz: float, order: int = 4) -> np
     """Zero-phase Butterworth low-pass filter of a uniformly sampled signal.
 
     The filter type and order are choices of this tool (EN 14363's exact filter is not
-    encoded, criteria.md [R]); zero phase keeps the peaks in place.
+    encoded: it is recalled, uncertain); zero phase keeps the peaks in place.
 
     Parameters
     ----------

@@ -4,7 +4,7 @@ The profile is band-pass filtered to the wavelength bands D1 and D2 of rule
 ``en13848-5.wavelength-bands``; the report states its largest mean-to-peak value and standard
 deviation per band, and, where the user has supplied the EN 13848-5 limits (AL / IL / IAL) and
 the EN 13848-6 class boundaries in an overlay, the level and class the profile represents.
-The recalled limit ranges of criteria.md [R] are shown for orientation only, never used as limits.
+The recalled (uncertain) limit ranges are shown for orientation only, never used as limits.
 """
 
 from __future__ import annotations
@@ -235,7 +235,8 @@ def check_track_quality(
                 unit="m",
                 required=False,
                 details=details,
-                reason=f"{measured}. The EN 13848-5 limits are not encoded (criteria.md [R]); supply them "
+                reason=f"{measured}. The EN 13848-5 limits are not encoded (only recalled, "
+                "uncertain ranges are known); supply them "
                 f"in an overlay to classify the profile. {orient}",
             )
         )

@@ -71,8 +71,10 @@ def hslm_a_axles(
     Layout, front to rear: power car; end coach, whose outer bogie has its first axle ``gap``
     behind the power car and whose inner end rests on the first Jacobs bogie; N intermediate
     coaches on N + 1 Jacobs bogies of centres D apart; the mirrored end coach and power car.
-    This reproduces the first-to-last axle lengths of criteria.md 1.5.1 (A1 397.525 m ...
-    A9 375.525 m), as do R. Karoumi's ``HSLMA.m`` and A. Andersson's BeamDyn ``trainloads.js``.
+    This reproduces the first-to-last axle lengths of the trains of EN 1991-2 Table 6.3 (A1
+    397.525 m ... A9 375.525 m), as do R. Karoumi's ``HSLMA.m`` (repository
+    Kawkabi1/HSR_Bridge_dynamic, MATLAB_FEM/HSLMA.m) and A. Andersson's KTH BeamDyn
+    ``trainloads.js`` (repository addeKTH/BeamDyn).
     """
     pc = np.asarray(power_car_m, dtype=float)
     pc = pc - pc[0]
