@@ -29,7 +29,7 @@ def tags(rule) -> set[str]:
 def test_provenance_follows_the_evidence(rules):
     for rid, r in rules.items():
         assert r.provenance in PROVENANCES, rid
-        assert r.evidence, f"{rid} carries no criteria.md tag"
+        assert r.evidence, f"{rid} carries no evidence tag"
         t = tags(r)
         assert t <= {"V2", "V1", "C", "S", "R", "X"}, (rid, t)
         if r.provenance == "confirmed":

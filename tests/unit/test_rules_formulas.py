@@ -1,7 +1,7 @@
 """Each clause formula of the rule files against values computed by hand (arithmetic shown).
 
-Reference values: criteria.md tables (computed there from the same formulas) and the
-hand arithmetic in each test.
+Reference values: tables of the formulas evaluated at chosen lengths (Φ2, Φ3 and Figure 6.10
+to three significant figures) and the hand arithmetic in each test.
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ def rules():
 def test_phi2_phi3_at_10_m(rules):
     # Φ2(10) = 1.44 / (sqrt(10) − 0.2) + 0.82 = 1.44 / 2.962278 + 0.82 = 0.486112 + 0.82 = 1.306112
     assert phi_2(10.0, rules) == pytest.approx(1.306112, abs=1e-6)
-    # Φ3(10) = 2.16 / 2.962278 + 0.73 = 0.729168 + 0.73 = 1.459168 (criteria.md: 1.46)
+    # Φ3(10) = 2.16 / 2.962278 + 0.73 = 0.729168 + 0.73 = 1.459168 (three figures: 1.46)
     assert phi_3(10.0, rules) == pytest.approx(1.459168, abs=1e-6)
 
 
@@ -52,7 +52,7 @@ def test_phi_caps_and_floor(rules):
     assert phi_3(400.0, rules) == 1.00
 
 
-def test_criteria_md_phi_table(rules):
+def test_phi_table(rules):
     table = {
         4: (1.620, 1.93),
         5: (1.527, 1.79),
@@ -97,7 +97,7 @@ def test_figure_6_10_limits_at_20_m(rules):
     assert hi == pytest.approx(10.08, abs=0.01)
     assert lo == pytest.approx(4.0, abs=1e-9)
     assert 23.58 * 20**-0.592 == pytest.approx(lo, abs=0.003)
-    # L = 50 m: upper 5.08, lower 23.58 × 50^−0.592 = 2.33 (criteria.md table)
+    # L = 50 m: upper 5.08, lower 23.58 × 50^−0.592 = 2.33 (three-figure table)
     lo, hi = n0_limits(50.0, rules)
     assert (lo, hi) == (pytest.approx(2.33, abs=0.005), pytest.approx(5.08, abs=0.005))
     assert n0_limits(2.0, rules) is None  # outside 4..100 m
@@ -116,7 +116,7 @@ def test_phi_prime_continuous_at_k_076(rules):
     assert p == pytest.approx(1.325)
     _, below = phi_prime(75.99, 10.0, 5.0, rules)
     assert below == pytest.approx(1.3249, abs=2e-4)
-    # BeamDyn check (criteria.md 1.4): v = 10 km/h, L = 25 m, n0 = 3.554 Hz:
+    # BeamDyn check (addeKTH/BeamDyn README: Annex C gives 0.016 at that K): v = 10 km/h, L = 25 m, n0 = 3.554 Hz:
     # K = 2.7778 / (2 × 25 × 3.554) = 0.015632; φ′ = K / (1 − K + K⁴) = 0.015880
     K, p = phi_prime(10 / 3.6, 25.0, 3.554, rules)
     assert K == pytest.approx(0.015632, abs=1e-6)

@@ -2,12 +2,13 @@
 
 References
 ----------
-* ``/work/shared/reference/criteria.md`` section 1.5.1: table of N, D, d, P with the resulting
-  axle count (2N + 14), first-to-last axle length and total load of A1..A10.
+* EN 1991-2:2003 Table 6.3 (Table 8.4 in EN 1991-2:2024): N, D, d, P of A1..A10; the axle
+  count (2N + 14), first-to-last axle length and total load below follow from the layout.
 * R. Karoumi, ``HSLMA.m`` (2003, "prEN 1991-2:2002 final draft p. 83"), repository
-  Kawkabi1/HSR_Bridge_dynamic, MATLAB_FEM/HSLMA.m; A. Andersson, KTH BeamDyn ``trainloads.js``
-  (EN 1991-2:2024 Figure 8.12 / Table 8.4). Both give the same layout: power car axles 0, 3, 14,
-  17 m, 3.525 m to the end coach, N + 1 Jacobs bogies D apart.
+  Kawkabi1/HSR_Bridge_dynamic, MATLAB_FEM/HSLMA.m; A. Andersson, KTH BeamDyn, repository
+  addeKTH/BeamDyn, ``trainloads.js`` (EN 1991-2:2024 Figure 8.12 / Table 8.4). Both give the
+  same layout: power car axles 0, 3, 14, 17 m, 3.525 m to the end coach, N + 1 Jacobs bogies D
+  apart.
 
 The lengths are sums of a few decimal numbers, so they are compared to 1e-9 m (round-off only);
 the axle counts and totals are exact.
@@ -21,7 +22,8 @@ import pytest
 from eurocheck.checks import load_ruleset
 from eurocheck.trains import hslm_a
 
-# criteria.md 1.5.1: train, axles (2N+14), first->last axle [m], total [kN]
+# Table 6.3 trains laid out as in HSLMA.m / BeamDyn: train, axles (2N+14), first->last axle [m],
+# total [kN]
 TABLE = [
     ("A1", 50, 397.525, 8500),
     ("A2", 48, 398.525, 9600),
@@ -43,7 +45,7 @@ def rs():
 
 @pytest.mark.parametrize(("name", "axles", "length_m", "total_kn"), TABLE)
 def test_hslm_a_row(rs, name, axles, length_m, total_kn):
-    """Axle count, first-to-last axle length and total load of one row of criteria.md 1.5.1."""
+    """Axle count, first-to-last axle length and total load of one row of the table above."""
     (train,) = hslm_a(rs, [name])
     assert train.name == f"HSLM-{name}"
     assert train.n_axles == axles
