@@ -17,11 +17,6 @@ from eurocheck.checks.ruleset import PROVENANCES
 ROOT = Path(__file__).resolve().parents[2]
 
 
-@pytest.fixture(scope="module")
-def rules():
-    return load_ruleset()
-
-
 def tags(rule) -> set[str]:
     return {t.strip() for t in rule.evidence.replace(";", ",").split(",") if t.strip()}
 

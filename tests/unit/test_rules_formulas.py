@@ -10,7 +10,6 @@ import math
 
 import pytest
 
-from eurocheck.checks import load_ruleset
 from eurocheck.checks.context import CheckContext
 from eurocheck.checks.en1990_a2 import comfort_level, frequency_cutoff
 from eurocheck.checks.en1991_2 import (
@@ -28,11 +27,6 @@ from eurocheck.checks.en1991_2 import (
     resonant_speeds,
     speed_range,
 )
-
-
-@pytest.fixture(scope="module")
-def rules():
-    return load_ruleset()
 
 
 def test_phi2_phi3_at_10_m(rules):

@@ -19,7 +19,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from eurocheck.checks import load_ruleset
 from eurocheck.trains import hslm_a
 
 # Table 6.3 trains laid out as in HSLMA.m / BeamDyn: train, axles (2N+14), first->last axle [m],
@@ -38,28 +37,23 @@ TABLE = [
 ]
 
 
-@pytest.fixture(scope="module")
-def rs():
-    return load_ruleset()
-
-
 @pytest.mark.parametrize(("name", "axles", "length_m", "total_kn"), TABLE)
-def test_hslm_a_row(rs, name, axles, length_m, total_kn):
+def test_hslm_a_row(rules, name, axles, length_m, total_kn):
     """Axle count, first-to-last axle length and total load of one row of the table above."""
-    (train,) = hslm_a(rs, [name])
+    (train,) = hslm_a(rules, [name])
     assert train.name == f"HSLM-{name}"
     assert train.n_axles == axles
     assert train.length_m == pytest.approx(length_m, abs=1e-9)
     assert train.total_load_n == pytest.approx(total_kn * 1e3, rel=1e-12)
 
 
-def test_hslm_a_range_from_rule_params(rs):
+def test_hslm_a_range_from_rule_params(rules):
     """EN 1991-2 states the universal trains are 375.5 to 398.5 m long and weigh 7140 to
     9600 kN (rule params ``train_length_range``, ``total_load_range``; BeamDyn's validation
     statement). Lengths are quoted to 0.1 m, so the length range is checked to 0.05 m."""
-    rule = rs["en1991-2.hslm-a"]
-    lengths = [t.length_m for t in hslm_a(rs)]
-    totals = [t.total_load_n for t in hslm_a(rs)]
+    rule = rules["en1991-2.hslm-a"]
+    lengths = [t.length_m for t in hslm_a(rules)]
+    totals = [t.total_load_n for t in hslm_a(rules)]
     lo, hi = rule.param("train_length_range")
     assert min(lengths) == pytest.approx(lo, abs=0.05)
     assert max(lengths) == pytest.approx(hi, abs=0.05)
@@ -68,11 +62,11 @@ def test_hslm_a_range_from_rule_params(rs):
     assert max(totals) == pytest.approx(phi, rel=1e-12)
 
 
-def test_hslm_a_geometry_a1(rs):
+def test_hslm_a_geometry_a1(rules):
     """The first axles of HSLM-A1 as in Karoumi's HSLMA.m (d = 2 m, D = 18 m): power car 0, 3,
     14, 17 m; end coach bogie at 20.525 and 22.525 m; first Jacobs bogie centred at
     17 + 3.525/2 + 18 = 36.7625 m; the train is symmetric and its Jacobs bogies are D apart."""
-    (t,) = hslm_a(rs, ["HSLM-A1"])
+    (t,) = hslm_a(rules, ["HSLM-A1"])
     x = t.axle_positions_m
     np.testing.assert_allclose(x[:8], [0, 3, 14, 17, 20.525, 22.525, 35.7625, 37.7625], atol=1e-12)
     assert t.is_symmetric
