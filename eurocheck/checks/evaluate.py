@@ -412,7 +412,7 @@ def _formula_rows(rule: Any, **columns: np.ndarray) -> np.ndarray:
         out = np.asarray(rule.formula(**columns), dtype=float)
         if out.shape == next(iter(columns.values())).shape:
             return out
-    except (ValueError, TypeError):
+    except (ValueError, TypeError):  # FormulaError is a ValueError
         pass
     return np.frompyfunc(
         lambda *a: rule.formula(**dict(zip(columns, a, strict=True))), len(columns), 1

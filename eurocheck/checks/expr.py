@@ -11,6 +11,9 @@ import ast
 import math
 import operator
 from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
 
 __all__ = ["FormulaError", "compile_formula", "evaluate"]
 
@@ -100,8 +103,10 @@ def names(tree: ast.Expression) -> set[str]:
     return out
 
 
-def evaluate(tree: ast.Expression | str, variables: Mapping[str, float]) -> float:
-    """Evaluate a formula for the given variables and return a float."""
+def evaluate(tree: ast.Expression | str, variables: Mapping[str, Any]) -> Any:
+    """Evaluate a formula for the given variables and return a float (an array of floats when
+    the variables are numpy arrays and the formula is arithmetic; a condition on arrays raises
+    :class:`FormulaError`)."""
     if isinstance(tree, str):
         tree = compile_formula(tree)
 
@@ -138,7 +143,9 @@ def evaluate(tree: ast.Expression | str, variables: Mapping[str, float]) -> floa
         raise FormulaError(f"unsupported node {type(node).__name__}")  # pragma: no cover
 
     try:
-        return float(ev(tree))
+        out = ev(tree)
+        # arithmetic over numpy arrays (whole envelope columns) stays an array
+        return out.astype(float) if isinstance(out, np.ndarray) else float(out)
     except (ZeroDivisionError, OverflowError, ValueError, TypeError) as exc:
         if isinstance(exc, FormulaError):
             raise

@@ -28,18 +28,18 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from eurocheck.checks.ruleset import (
+from eurocheck.checks.rulefile import (
     PROVENANCES,
     Param,
     Rule,
     RuleError,
-    _formula,
-    _line,
-    _nearest,
-    _plain,
-    _si,
-    _table,
+    formula_from_raw,
+    key_line,
+    nearest,
+    param_from_text,
+    plain,
     read_yaml,
+    table_from_raw,
 )
 from eurocheck.resources import rules_dir
 from eurocheck.units import UnitError, ureg
@@ -73,7 +73,7 @@ def annex_path(name: str) -> Path:
     path = rules_dir() / "annexes" / f"{name}.yaml"
     if not path.is_file():
         names = annex_names()
-        near = _nearest(name, names)
+        near = nearest(name, names)
         hint = f" (did you mean {near!r}?)" if near else ""
         raise RuleError(f"no annex overlay {name!r}{hint}; shipped: {', '.join(names) or 'none'}")
     return path
@@ -115,22 +115,15 @@ def _check_param(rule: Rule, name: str, new: Param, where: str, errors: list[str
         )
 
 
-def _apply_change(
-    rule: Rule, change: Mapping[str, Any], meta: Mapping[str, Any], where: str, errors: list[str]
-) -> tuple[Rule, dict[str, Any]]:
-    """Apply one rule's change; return the new rule and the items set (for conflict checks)."""
-    set_items: dict[str, Any] = {}
-    unknown = set(change) - CHANGE_KEYS
-    for key in sorted(unknown):
-        near = _nearest(key, sorted(CHANGE_KEYS))
-        errors.append(
-            f"{where}: unknown key {key!r}" + (f" (did you mean {near!r}?)" if near else "")
-        )
+def _change_params(
+    rule: Rule, change: Mapping[str, Any], where: str, errors: list[str], set_items: dict
+) -> dict[str, Param]:
+    """The rule's parameters with the overlay's ``params`` (same names, same dimensions)."""
     params = dict(rule.params)
     for name, text in (change.get("params") or {}).items():
         name = str(name)
         if name not in rule.params:
-            near = _nearest(name, list(rule.params))
+            near = nearest(name, list(rule.params))
             errors.append(
                 f"{where}.params: rule {rule.id} has no parameter {name!r}"
                 + (
@@ -141,13 +134,20 @@ def _apply_change(
             )
             continue
         try:
-            new = _si(_plain(text), f"{where}.params.{name}")
+            new = param_from_text(plain(text), f"{where}.params.{name}")
         except (RuleError, UnitError) as exc:
             errors.append(f"{where}.params.{name}: {exc}")
             continue
         _check_param(rule, name, new, f"{where}.params", errors)
         params[name] = new
         set_items[f"params.{name}"] = new.value
+    return params
+
+
+def _change_formulas(
+    rule: Rule, change: Mapping[str, Any], where: str, errors: list[str], set_items: dict
+) -> dict[str, Any]:
+    """The rule's formulas with the overlay's ``formula``/``formulas`` (same dimensions)."""
     formulas = dict(rule.formulas)
     subs: dict[str, Any] = dict(change.get("formulas") or {})
     if "formula" in change:
@@ -170,7 +170,7 @@ def _apply_change(
             "bounds": sub.get("bounds", list(base.bounds)),
         }
         try:
-            new_f = _formula(_plain(merged), f"{where}.formulas.{name}")
+            new_f = formula_from_raw(plain(merged), f"{where}.formulas.{name}")
         except RuleError as exc:
             errors.append(str(exc))
             continue
@@ -193,31 +193,49 @@ def _apply_change(
             new_f.unit,
             new_f.bounds,
         )
-    table = rule.table
-    if "table" in change:
-        try:
-            new_t = _table(_plain(change["table"]), f"{where}.table")
-        except RuleError as exc:
-            errors.append(str(exc))
-            new_t = None
-        if new_t is not None:
-            if rule.table is None:
-                errors.append(f"{where}: rule {rule.id} has no table to change")
-            elif list(new_t.columns) != list(rule.table.columns):
-                errors.append(
-                    f"{where}.table: columns {list(new_t.columns)} differ from {list(rule.table.columns)}"
-                )
-            else:
-                for col, unit in new_t.columns.items():
-                    if _dimension(unit) != _dimension(rule.table.columns[col]):
-                        errors.append(
-                            f"{where}.table: column {col!r} in {unit!r} changes the dimension of {rule.table.columns[col]!r}"
-                        )
-                table = new_t
-                set_items["table"] = tuple(tuple(sorted(r.items())) for r in new_t.rows)
-    updates: dict[str, Any] = {"params": params, "formulas": formulas, "table": table}
+    return formulas
+
+
+def _change_table(
+    rule: Rule, change: Mapping[str, Any], where: str, errors: list[str], set_items: dict
+) -> Any:
+    """The rule's table, or the overlay's ``table`` with the same columns and dimensions."""
+    if "table" not in change:
+        return rule.table
+    try:
+        new_t = table_from_raw(plain(change["table"]), f"{where}.table")
+    except RuleError as exc:
+        errors.append(str(exc))
+        return rule.table
+    if rule.table is None:
+        errors.append(f"{where}: rule {rule.id} has no table to change")
+        return rule.table
+    if list(new_t.columns) != list(rule.table.columns):
+        errors.append(
+            f"{where}.table: columns {list(new_t.columns)} differ from {list(rule.table.columns)}"
+        )
+        return rule.table
+    for col, unit in new_t.columns.items():
+        if _dimension(unit) != _dimension(rule.table.columns[col]):
+            errors.append(
+                f"{where}.table: column {col!r} in {unit!r} changes the dimension of {rule.table.columns[col]!r}"
+            )
+    set_items["table"] = tuple(tuple(sorted(r.items())) for r in new_t.rows)
+    return new_t
+
+
+def _change_text(
+    rule: Rule,
+    change: Mapping[str, Any],
+    meta: Mapping[str, Any],
+    where: str,
+    errors: list[str],
+    set_items: dict,
+) -> dict[str, Any]:
+    """Applicability, clause/title/note and the provenance the overlay gives what it changes."""
+    updates: dict[str, Any] = {}
     if "applies" in change:
-        updates["applies"] = dict(_plain(change["applies"]) or {})
+        updates["applies"] = dict(plain(change["applies"]) or {})
         set_items["applies"] = repr(sorted(updates["applies"].items()))
     for key in ("clause", "title", "note"):
         if key in change:
@@ -231,10 +249,29 @@ def _apply_change(
     src = str(change.get("source", meta["source"]))
     updates["source"] = f"{meta['label']}: {src}" if src else meta["label"]
     updates["changed_by"] = (*rule.changed_by, meta["name"])
+    return updates
+
+
+def _apply_change(
+    rule: Rule, change: Mapping[str, Any], meta: Mapping[str, Any], where: str, errors: list[str]
+) -> tuple[Rule, dict[str, Any]]:
+    """Apply one rule's change; return the new rule and the items set (for conflict checks)."""
+    set_items: dict[str, Any] = {}
+    for key in sorted(set(change) - CHANGE_KEYS):
+        near = nearest(key, sorted(CHANGE_KEYS))
+        errors.append(
+            f"{where}: unknown key {key!r}" + (f" (did you mean {near!r}?)" if near else "")
+        )
+    updates: dict[str, Any] = {
+        "params": _change_params(rule, change, where, errors, set_items),
+        "formulas": _change_formulas(rule, change, where, errors, set_items),
+        "table": _change_table(rule, change, where, errors, set_items),
+        **_change_text(rule, change, meta, where, errors, set_items),
+    }
     raw_changed = dict(rule.raw.get("changed_items") or {})
     raw_changed[meta["name"]] = sorted(set_items)
     raw = dict(rule.raw)
-    raw.update({k: _plain(v) for k, v in change.items()})
+    raw.update({k: plain(v) for k, v in change.items()})
     raw["changed_items"] = raw_changed
     updates["raw"] = raw
     return dataclasses.replace(rule, **updates), set_items
@@ -269,7 +306,7 @@ def apply_overlays(
             continue
         for key in sorted(set(map(str, doc)) - TOP_KEYS):
             errors.append(
-                f"{path.name}:{_line(doc, key)}: unknown key {key!r} (allowed: {', '.join(sorted(TOP_KEYS))})"
+                f"{path.name}:{key_line(doc, key)}: unknown key {key!r} (allowed: {', '.join(sorted(TOP_KEYS))})"
             )
         name = path.stem
         meta = {
@@ -282,9 +319,9 @@ def apply_overlays(
         supersedes = {str(s) for s in (doc.get("supersedes") or [])}
         for rule_id, change in doc["changes"].items():
             rule_id = str(rule_id)
-            where = f"{path.name}:{_line(doc['changes'], rule_id)}: changes.{rule_id}"
+            where = f"{path.name}:{key_line(doc['changes'], rule_id)}: changes.{rule_id}"
             if rule_id not in out:
-                near = _nearest(rule_id, list(out))
+                near = nearest(rule_id, list(out))
                 errors.append(
                     f"{where}: no rule {rule_id!r}" + (f" (did you mean {near!r}?)" if near else "")
                 )
