@@ -1,0 +1,106 @@
+"""The house rules of docs/architecture.md, enforced: import directions (import-linter
+contracts in pyproject.toml), no import cycles, no module using another module's private name."""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "eurocheck"
+
+
+def test_import_contracts_hold():
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "from importlinter.cli import lint_imports_command; lint_imports_command()",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "broken" in proc.stdout and "0 broken" in proc.stdout
+
+
+def test_no_import_cycles():
+    import grimp
+
+    graph = grimp.build_graph("eurocheck")
+    cycles = set()
+    for a in graph.modules:
+        for b in graph.find_modules_directly_imported_by(a):
+            chain = graph.find_shortest_chain(importer=b, imported=a)
+            if chain:
+                cycles.add(" -> ".join((a, *chain)))
+    assert not cycles, "\n".join(sorted(cycles))
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(ROOT).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _is_module(dotted: str) -> bool:
+    where = PACKAGE.parent / Path(*dotted.split("."))
+    return where.with_suffix(".py").exists() or (where / "__init__.py").exists()
+
+
+def _private_uses(path: Path) -> list[str]:
+    """``from eurocheck.x import _name`` and ``alias._name`` on an imported eurocheck module."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    here = _module_name(path)
+    found = []
+    module_aliases: dict[str, str] = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("eurocheck"):
+            for alias in node.names:
+                full = f"{node.module}.{alias.name}"
+                if _is_module(full):
+                    module_aliases[alias.asname or alias.name] = full
+                private = alias.name.startswith("_") and not alias.name.startswith("__")
+                # a package's private submodule is for that package's own modules
+                own_package = _is_module(full) and here.rsplit(".", 1)[0] == node.module
+                if private and node.module != here and not own_package:
+                    found.append(f"{path.relative_to(ROOT)}:{node.lineno}: imports {full}")
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name.startswith("eurocheck"):
+                    module_aliases[alias.asname or alias.name] = alias.name
+    for node in ast.walk(tree):
+        if (
+            isinstance(node, ast.Attribute)
+            and node.attr.startswith("_")
+            and not node.attr.startswith("__")
+            and isinstance(node.value, ast.Name)
+            and node.value.id in module_aliases
+        ):
+            target = module_aliases[node.value.id]
+            if target != here:
+                found.append(f"{path.relative_to(ROOT)}:{node.lineno}: uses {target}.{node.attr}")
+    return found
+
+
+def test_no_module_uses_another_modules_private_names():
+    found = [use for path in sorted(PACKAGE.rglob("*.py")) for use in _private_uses(path)]
+    assert not found, "\n".join(found)
+
+
+def test_the_private_name_check_can_fail(tmp_path):
+    """The scanner above finds both forms it is meant to find."""
+    bad = PACKAGE / "_architecture_probe_tmp.py"
+    bad.write_text(
+        "from eurocheck.case import _plain\nfrom eurocheck.solvers import _kernels as kern\n"
+        "x = kern._interp_rows\n",
+        encoding="utf-8",
+    )
+    try:
+        uses = _private_uses(bad)
+    finally:
+        bad.unlink()
+    assert len(uses) == 3, uses
