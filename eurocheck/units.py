@@ -10,7 +10,15 @@ from functools import lru_cache
 
 import pint
 
-__all__ = ["UnitError", "parse_quantity", "to_unit", "ureg"]
+__all__ = [
+    "AMBIGUOUS_UNITS",
+    "UnitError",
+    "check_units",
+    "parse_quantity",
+    "parse_unit",
+    "to_unit",
+    "ureg",
+]
 
 
 @lru_cache(maxsize=1)
@@ -25,7 +33,59 @@ ureg = _registry()
 
 
 class UnitError(ValueError):
-    """A value whose unit is missing, unknown or of the wrong dimension."""
+    """A value whose unit is missing, unknown, ambiguous or of the wrong dimension."""
+
+
+_TONNE = "t (or tonne, Mg) for metric tonnes of 1000 kg"
+#: Units pint knows that a bridge engineer could type meaning something else: refused, with the
+#: metric unit to write instead (pint's name → what pint reads, what to write). ``ton`` is the
+#: US short ton (907.18 kg, 9.3 % below a tonne) and ``long_ton`` the imperial one; ``cwt`` is
+#: 100 lb in pint but 112 lb in the UK; ``mt`` ("metric ton" to some) is a millitonne (1 kg).
+AMBIGUOUS_UNITS: dict[str, tuple[str, str]] = {
+    "ton": ("the US short ton (907.18 kg)", _TONNE),
+    "long_ton": ("the imperial long ton (1016.05 kg)", _TONNE),
+    "UK_ton": ("the imperial long ton (1016.05 kg)", _TONNE),
+    "US_ton": ("the US short ton (907.18 kg)", _TONNE),
+    "hundredweight": ("the US hundredweight (45.36 kg; 50.80 kg in the UK)", "kg or t"),
+    "long_hundredweight": ("the imperial hundredweight (50.80 kg)", "kg or t"),
+    "UK_hundredweight": ("the imperial hundredweight (50.80 kg)", "kg or t"),
+    "force_ton": ("the US short ton-force (8.90 kN)", "kN (or tf for a metric tonne-force)"),
+    "force_long_ton": ("the imperial ton-force (9.96 kN)", "kN (or tf for a metric tonne-force)"),
+    "tesla": ("the tesla (magnetic flux density)", _TONNE),
+}
+#: Prefixed metric tonnes that are a trap (``mt`` is read as millitonne, 1 kg).
+_AMBIGUOUS_PREFIXED = {("milli", "metric_ton"): ("a millitonne (1 kg)", _TONNE)}
+
+
+def check_units(units: object, written: str) -> None:
+    """Raise :class:`UnitError` if ``units`` (a pint unit or quantity) uses an ambiguous unit."""
+    names = getattr(units, "_units", None)
+    if names is None:
+        names = getattr(getattr(units, "units", None), "_units", {})
+    for name in names:
+        for prefix, base, _suffix in ureg.parse_unit_name(name):
+            what = AMBIGUOUS_UNITS.get(base) or _AMBIGUOUS_PREFIXED.get((prefix, base))
+            if what is not None:
+                read_as, write = what
+                try:
+                    symbol = ureg.get_symbol(name)
+                except Exception:  # pragma: no cover - every unit pint parsed has a symbol
+                    symbol = name
+                raise UnitError(
+                    f"{written!r}: the unit {symbol!r} is ambiguous (pint reads it as {read_as}); "
+                    f"write {write}"
+                )
+
+
+def parse_unit(text: str) -> pint.Unit:
+    """A unit written alone (``kN``, ``t``), refusing ambiguous ones; :class:`UnitError`."""
+    cleaned = str(text).strip().replace("·", "*").replace("²", "**2").replace("³", "**3")
+    try:
+        unit = ureg.Unit(cleaned)
+    except Exception:
+        raise UnitError(f"unknown unit {text!r}") from None
+    check_units(unit, str(text))
+    return unit
 
 
 def _quantity(text: str) -> pint.Quantity:
@@ -38,6 +98,7 @@ def _quantity(text: str) -> pint.Quantity:
         raise UnitError(f"cannot read {text!r} as a quantity ({exc.__class__.__name__})") from None
     if not isinstance(q, pint.Quantity):
         q = ureg.Quantity(float(q), "")
+    check_units(q, text)
     return q
 
 
