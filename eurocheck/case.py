@@ -23,6 +23,7 @@ from pydantic import (
     ConfigDict,
     Field,
     ValidationError,
+    ValidationInfo,
     WithJsonSchema,
     field_validator,
     model_validator,
@@ -32,7 +33,37 @@ from ruamel.yaml.comments import CommentedMap, CommentedSeq
 
 from eurocheck.units import UnitError, parse_quantity
 
-__all__ = ["Case", "CaseError", "Problem", "case_input_table", "load_case", "parse_case_text"]
+__all__ = [
+    "MAX_FILE_BYTES",
+    "MAX_NODES",
+    "MAX_SPANS",
+    "MAX_STRING_CHARS",
+    "MIN_TIME_STEP_S",
+    "Case",
+    "CaseError",
+    "Problem",
+    "case_input_table",
+    "load_case",
+    "parse_case_text",
+    "tree_problems",
+]
+
+# --------------------------------------------------------------------------- input limits
+# Generous bounds that no real bridge reaches, so that a mistyped or hostile input file is
+# refused at once (with the limit in the message) instead of running out of memory or time.
+
+#: Largest input file read (case, study, train, overlay files) [bytes]: 1 MiB. A case file is a
+#: few kB, a train file some 20 bytes per axle.
+MAX_FILE_BYTES = 1024 * 1024
+#: Most values (mappings, lists and scalars) a YAML document may hold once its aliases are
+#: expanded (a "billion laughs" alias bomb stops here). A case file holds about 50.
+MAX_NODES = 100_000
+#: Longest text value (or key) [characters], e.g. the description: about three pages.
+MAX_STRING_CHARS = 10_000
+#: Most spans of a bridge (the model size, hence run time and memory, grows with it).
+MAX_SPANS = 50
+#: Smallest time step the user may ask for [s] (the default follows the highest mode kept).
+MIN_TIME_STEP_S = 1e-5
 
 
 # --------------------------------------------------------------------------- quantities
@@ -74,6 +105,7 @@ MassPerLength = Q("kg/m", "mass per length", "10 t/m", gt=0)
 Speed = Q("m/s", "speed", "250 km/h", gt=0)
 Frequency = Q("Hz", "frequency", "30 Hz", gt=0)
 Duration = Q("s", "time", "1 ms", gt=0)
+TimeStep = Q("s", "time", "1 ms", ge=MIN_TIME_STEP_S)
 Ratio = Q("", "ratio", "1 %", ge=0, lt=1)
 VerticalStiffness = Q("N/m", "vertical spring stiffness", "2e9 N/m", ge=0)
 RotationalStiffness = Q("N*m", "rotational spring stiffness", "1e10 N*m/rad", ge=0)
@@ -106,7 +138,10 @@ class Bridge(Strict):
     """The deck: spans, stiffness and mass (one value, or one per span), supports, track."""
 
     spans: list[Length] = Field(
-        ..., min_length=1, description="span lengths, e.g. [15 m, 20 m, 15 m]"
+        ...,
+        min_length=1,
+        max_length=MAX_SPANS,
+        description=f"span lengths, e.g. [15 m, 20 m, 15 m] (at most {MAX_SPANS} spans)",
     )
     bending_stiffness: BendingStiffness | list[BendingStiffness] = Field(
         ...,
@@ -146,21 +181,28 @@ class Bridge(Strict):
         None, description="finite-element length (default: from the highest mode kept)"
     )
 
-    @model_validator(mode="after")
-    def _consistent(self) -> Bridge:
-        n = len(self.spans)
-        problems = []
-        for key in ("bending_stiffness", "mass"):
-            v = getattr(self, key)
-            if isinstance(v, list) and len(v) not in (1, n):
-                problems.append(f"{key} has {len(v)} values for {n} spans (give one value or {n})")
-        if len(self.supports) != n + 1:
-            problems.append(
-                f"supports has {len(self.supports)} entries for {n} spans: give one per support line ({n + 1})"
+    @field_validator("bending_stiffness", "mass")
+    @classmethod
+    def _one_or_per_span(cls, value: Any, info: ValidationInfo) -> Any:
+        spans = info.data.get("spans")  # absent when the spans are invalid (reported there)
+        if spans is not None and isinstance(value, list) and len(value) not in (1, len(spans)):
+            n = len(spans)
+            raise ValueError(
+                f"{len(value)} values for {n} span{'s' if n > 1 else ''} (give one value or {n})"
             )
-        if problems:
-            raise ValueError("; ".join(problems))
-        return self
+        return value
+
+    @field_validator("supports")
+    @classmethod
+    def _one_per_support_line(cls, value: list[Any], info: ValidationInfo) -> list[Any]:
+        spans = info.data.get("spans")
+        if spans is not None and len(value) != len(spans) + 1:
+            n = len(spans)
+            raise ValueError(
+                f"{len(value)} entries for {n} span{'s' if n > 1 else ''}: give one per support "
+                f"line ({n + 1})"
+            )
+        return value
 
     def per_span(self, key: str) -> list[float]:
         """``bending_stiffness`` or ``mass`` as one SI value per span."""
@@ -279,7 +321,7 @@ class Analysis(Strict):
     deck_point_spacing: Length | None = Field(
         None, description="output point spacing (default ≤ L/20 and ≤ 0.5 m)"
     )
-    time_step: Duration | None = Field(
+    time_step: TimeStep | None = Field(
         None, description="time step (default from the highest mode kept)"
     )
     static_correction: bool = Field(
@@ -389,30 +431,83 @@ def read_input(path: str | Path, what: str = "case file") -> bytes:
     if path.is_dir():
         raise CaseError([Problem(name, None, "", f"is a folder, expected a {what} (.yaml)")])
     try:
-        return path.read_bytes()
+        with path.open("rb") as fh:
+            data = fh.read(MAX_FILE_BYTES + 1)  # never more than the limit into memory
     except OSError as exc:
         raise CaseError([Problem(name, None, "", f"cannot be read: {exc.strerror}")]) from None
+    if len(data) > MAX_FILE_BYTES:
+        raise CaseError([_too_large(name, path.stat().st_size, what)])
+    return data
+
+
+def _too_large(name: str, size: int, what: str = "case file") -> Problem:
+    given, limit = _size_text(size), _size_text(MAX_FILE_BYTES)
+    if given == limit:
+        given = f"{size} bytes"
+    article = "an" if what[:1] in "aeiou" else "a"
+    return Problem(
+        name,
+        None,
+        "",
+        f"is {given}, larger than the {limit} {article} {what} may have (MAX_FILE_BYTES); "
+        "is it the right file?",
+    )
+
+
+def _size_text(size: int) -> str:
+    if size >= 1024 * 1024:
+        return f"{size / 1024 / 1024:.3g} MiB"
+    if size >= 1024:
+        return f"{size / 1024:.3g} KiB"
+    return f"{size} bytes"
 
 
 def load_case(path: str | Path) -> Case:
-    """Read and validate a case file.
+    """Read and validate a case file, including what it refers to (trains, rules, overlays).
 
     Raises
     ------
     CaseError
-        For a missing, unreadable, empty, binary or malformed file, or invalid content; the
-        message lists every problem as ``file:line: key.path: message``.
+        For a missing, unreadable, empty, binary, too large or malformed file, or invalid
+        content; the message lists every problem as ``file:line: key.path: message``.
     """
-    return parse_case_text(read_input(path), str(path))
+    path = Path(path)
+    return parse_case_text(read_input(path), str(path), base_dir=path.parent)
 
 
-def parse_case_text(data: bytes | str, name: str = "<case>") -> Case:
-    """Validate case-file text (bytes or str); ``name`` is used in messages."""
+def parse_case_text(
+    data: bytes | str,
+    name: str = "<case>",
+    *,
+    base_dir: str | Path | None = None,
+    references: bool = True,
+) -> Case:
+    """Validate case-file text (bytes or str); ``name`` is used in messages.
+
+    With ``references`` (the default) the checks of :mod:`eurocheck.case_checks` run as well:
+    train names and files, the annex and overlay files (relative paths from ``base_dir``, default
+    the working folder), the speed range and the model size. Every problem, of the schema and of
+    these checks, is reported in one :class:`CaseError`.
+    """
     tree = _parse_yaml(data, name)
+    plain = _plain(tree)
+    case: Case | None = None
+    problems: list[Problem] = []
     try:
-        return Case.model_validate(_plain(tree))
+        case = Case.model_validate(plain)
     except ValidationError as exc:
-        raise CaseError(_problems(exc, tree, name)) from None
+        problems = _problems(exc, tree, name)
+    if references:
+        from eurocheck.case_checks import reference_problems
+
+        problems += reference_problems(
+            plain, tree, name, Path(base_dir) if base_dir is not None else Path.cwd()
+        )
+    if problems:
+        unique = list(dict.fromkeys(problems))
+        raise CaseError(sorted(unique, key=lambda p: (p.file != name, p.line or 0, p.path)))
+    assert case is not None
+    return case
 
 
 def read_tree(data: bytes | str, name: str) -> CommentedMap:
@@ -421,6 +516,8 @@ def read_tree(data: bytes | str, name: str) -> CommentedMap:
 
 
 def _parse_yaml(data: bytes | str, name: str) -> CommentedMap:
+    if len(data) > MAX_FILE_BYTES:
+        raise CaseError([_too_large(name, len(data))])
     if isinstance(data, bytes):
         if b"\x00" in data:
             raise CaseError(
@@ -463,11 +560,88 @@ def _parse_yaml(data: bytes | str, name: str) -> CommentedMap:
                     name,
                     1,
                     "",
-                    f"expected a mapping of keys (name:, bridge:, ...), found {type(tree).__name__}",
+                    f"expected a mapping of keys (name:, bridge:, ...), found {_kind(tree)}",
                 )
             ]
         )
+    problems = tree_problems(tree, name)
+    if problems:
+        raise CaseError(problems)
     return tree
+
+
+def _kind(node: Any) -> str:
+    """What a YAML node is, in the user's words (not ruamel's class names)."""
+    if isinstance(node, dict):
+        return "a mapping"
+    if isinstance(node, list):
+        return "a list"
+    if node is None:
+        return "nothing (null)"
+    if isinstance(node, str):
+        return f"the text {str(node)[:40]!r}"
+    return f"the single value {node!r}"
+
+
+def tree_problems(tree: Any, name: str, what: str = "document") -> list[Problem]:
+    """Problems of size of a YAML tree: more than :data:`MAX_NODES` values once aliases are
+    expanded (an alias bomb), or a text longer than :data:`MAX_STRING_CHARS`.
+
+    Walks the tree without expanding it (each alias is counted each time it is used, as a
+    conversion would expand it) and stops at the first value over the budget, so it takes
+    at most :data:`MAX_NODES` steps.
+    """
+    problems: list[Problem] = []
+    count = 0
+    # (node, its line, its dotted path, the line of the top-level key it is under)
+    stack: list[tuple[Any, int | None, str, int | None]] = [(tree, 1, "", 1)]
+    while stack:
+        node, line, path, top = stack.pop()
+        count += 1
+        if count > MAX_NODES:
+            return [
+                Problem(
+                    name,
+                    top,
+                    path,
+                    f"the {what} holds more than {MAX_NODES} values once its YAML aliases (*name) "
+                    "are expanded (MAX_NODES); write the values out or use fewer aliases",
+                )
+            ]
+        if isinstance(node, dict):
+            lc = getattr(node, "lc", None)
+            for key, value in reversed(list(node.items())):
+                where = f"{path}.{key}" if path else str(key)
+                kline = _lc_line(lc, key, line)
+                if isinstance(key, str) and len(key) > MAX_STRING_CHARS:
+                    problems.append(_long_text(name, kline, path, "a key", len(key)))
+                    continue
+                stack.append((value, kline, where, top if path else kline))
+        elif isinstance(node, list):
+            lc = getattr(node, "lc", None)
+            for i in reversed(range(len(node))):
+                stack.append((node[i], _lc_line(lc, i, line), f"{path}[{i}]", top))
+        elif isinstance(node, str) and len(node) > MAX_STRING_CHARS:
+            problems.append(_long_text(name, line, path, "a text", len(node)))
+    return problems
+
+
+def _lc_line(lc: Any, key: Any, default: int | None) -> int | None:
+    try:
+        entry = lc.data[key]
+    except (AttributeError, KeyError, IndexError, TypeError):
+        return default
+    line = entry[2] if len(entry) > 2 and entry[2] is not None else entry[0]
+    return int(line) + 1
+
+
+def _long_text(name: str, line: int | None, path: str, what: str, n: int) -> Problem:
+    return Problem(
+        name,
+        line,
+        path,
+        f"{what} of {n} characters; at most {MAX_STRING_CHARS} are allowed (MAX_STRING_CHARS)",
+    )
 
 
 def _plain(node: Any) -> Any:
@@ -631,8 +805,9 @@ def _one_problem(loc: tuple[Any, ...], errs: list[dict[str, Any]], tree: Any, na
         return Problem(name, line, path, f"required key is missing{desc}")
     # prefer the most specific message: a value error (units, consistency) over union noise
     value_errs = [e for e in errs if e["type"] in ("value_error", "assertion_error")]
+    specific = [e for e in errs if e["type"] not in _UNION_NOISE]
     non_literal = [e for e in errs if e["type"] != "literal_error"]
-    chosen = value_errs or non_literal or errs
+    chosen = value_errs or specific or non_literal or errs
     messages = []
     for e in chosen:
         msg = e["msg"]
@@ -640,10 +815,12 @@ def _one_problem(loc: tuple[Any, ...], errs: list[dict[str, Any]], tree: Any, na
             msg = msg[len("Value error, ") :]
         if e["type"] in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
             msg = _bound_message(e, loc)
-        if e["type"] == "literal_error":
+        elif e["type"] == "literal_error":
             msg = (
                 f"{e.get('input')!r} is not allowed: {msg.replace('Input should be ', 'expected ')}"
             )
+        elif e["type"] in _TYPE_WORDS or e["type"] in _LENGTH_TYPES:
+            msg = _type_message(e, loc)
         messages.append(msg)
     msg = "; ".join(dict.fromkeys(messages))
     got = errs[0].get("input")
@@ -656,6 +833,67 @@ def _one_problem(loc: tuple[Any, ...], errs: list[dict[str, Any]], tree: Any, na
         msg = f"{msg} (got {got!r})"
     line = _key_line(tree, loc) if isinstance(_node_at(tree, loc), dict) else _line_of(tree, loc)
     return Problem(name, line, path, msg)
+
+
+#: Errors of the branches of a union that did not match the value's kind (``5 t/m`` for
+#: ``quantity | list[quantity]`` also fails as a list): dropped when a more specific one exists.
+_UNION_NOISE = {
+    "list_type",
+    "dict_type",
+    "model_type",
+    "model_attributes_type",
+    "float_type",
+    "float_parsing",
+    "string_type",
+    "bool_type",
+    "bool_parsing",
+    "int_type",
+    "int_parsing",
+    "literal_error",
+    "is_instance_of",
+}
+#: pydantic's type errors in the case file's words.
+_TYPE_WORDS = {
+    "list_type": "expected a list, e.g. [a, b]",
+    "dict_type": "expected a mapping of keys",
+    "model_type": "expected a mapping of keys",
+    "model_attributes_type": "expected a mapping of keys",
+    "string_type": "expected a text",
+    "bool_type": "expected true or false",
+    "bool_parsing": "expected true or false",
+    "int_type": "expected a whole number",
+    "int_parsing": "expected a whole number",
+    "int_from_float": "expected a whole number",
+    "float_type": "expected a number",
+    "float_parsing": "expected a number",
+}
+_LENGTH_TYPES = {"too_short", "too_long", "string_too_short", "string_too_long"}
+#: Why a list has a maximum length (named after the limit).
+_LENGTH_LIMITS = {"spans": "MAX_SPANS: the model size, run time and memory grow with the spans"}
+
+
+def _type_message(err: dict[str, Any], loc: tuple[Any, ...]) -> str:
+    kind, ctx, got = err["type"], err.get("ctx") or {}, err.get("input")
+    if kind in _TYPE_WORDS:
+        msg = _TYPE_WORDS[kind]
+        if msg == "expected a mapping of keys":
+            owner = _model_at(loc)
+            if owner is not None:
+                msg += f" ({', '.join(owner.model_fields)})"
+        if isinstance(got, dict | list):  # a scalar is quoted by the caller
+            msg += f", got {_kind(got)}"
+        return msg
+    field = next((p for p in reversed(loc) if isinstance(p, str)), "")
+    if kind == "too_short":
+        n = ctx.get("min_length")
+        return f"give at least {n} value{'s' if n != 1 else ''}, got {ctx.get('actual_length')}"
+    if kind == "too_long":
+        why = f" ({_LENGTH_LIMITS[field]})" if field in _LENGTH_LIMITS else ""
+        return f"at most {ctx.get('max_length')} values are allowed{why}, got {ctx.get('actual_length')}"
+    if kind == "string_too_short":
+        n = ctx.get("min_length")
+        return "must not be empty" if n == 1 else f"give at least {n} characters"
+    return f"at most {ctx.get('max_length')} characters are allowed"
 
 
 def _node_at(tree: Any, loc: tuple[Any, ...]) -> Any:

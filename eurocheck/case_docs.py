@@ -73,7 +73,56 @@ def case_reference_markdown() -> str:
             section(sub, sub_path)
 
     section(Case, "(top level)")
+    lines.extend(_limits())
     return "\n".join(lines).rstrip() + "\n"
+
+
+def _limits() -> list[str]:
+    """The input limits (named module constants), each with its documentation comment."""
+    from eurocheck import case, case_checks
+    from eurocheck.study import spec
+    from eurocheck.trains import real
+
+    rows = [
+        (case, "MAX_FILE_BYTES"),
+        (case, "MAX_NODES"),
+        (case, "MAX_STRING_CHARS"),
+        (case, "MAX_SPANS"),
+        (case, "MIN_TIME_STEP_S"),
+        (case_checks, "MAX_DECK_POINTS"),
+        (case_checks, "MIN_INTERVALS_PER_SPAN"),
+        (case_checks, "MAX_ELEMENTS"),
+        (case_checks, "MAX_SPEEDS"),
+        (real, "MAX_AXLES"),
+        (spec, "MAX_CELLS"),
+    ]
+    out = [
+        "## Input limits",
+        "",
+        "Generous bounds that no real bridge reaches, so that a mistyped or hostile input is refused at",
+        "once, as a located error naming the limit, instead of running out of memory or time. They apply",
+        "to case files, and where they make sense to study, train and overlay files.",
+        "",
+        "| limit | value | what it bounds |",
+        "|---|---|---|",
+    ]
+    for module, name in rows:
+        out.append(f"| `{name}` | {getattr(module, name):,} | {_comment(module, name)} |")
+    return [*out, ""]
+
+
+def _comment(module: Any, name: str) -> str:
+    """The ``#:`` comment above ``name = ...`` in the module's source."""
+    import inspect
+
+    lines = inspect.getsource(module).splitlines()
+    at = next(i for i, line in enumerate(lines) if line.startswith(f"{name} ="))
+    text: list[str] = []
+    for line in reversed(lines[:at]):
+        if not line.startswith("#:"):
+            break
+        text.insert(0, line[2:].strip())
+    return " ".join(text).replace("|", "\\|")
 
 
 if __name__ == "__main__":  # pragma: no cover

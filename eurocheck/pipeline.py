@@ -176,6 +176,20 @@ def _run(
     case: Case, path: Path, data: bytes, jobs: int, progress: Progress | None, messages: list[str]
 ) -> Run:
     rs = _ruleset(case, path.parent)
+    # The trains before the modal analysis: load_case has checked them already (with the other
+    # problems of the case file); this is the safety net, located like any input error.
+    try:
+        trains = _trains(case, rs, path.parent)
+    except (ValueError, OSError) as exc:  # an unknown train, a bad or missing train file
+        line = next(
+            (
+                r["line"]
+                for r in case_input_table(case, data, path.name)
+                if r["key"] == "analysis.trains"
+            ),
+            None,
+        )
+        raise CaseError([Problem(str(path), line, "analysis.trains", str(exc))]) from None
 
     # Modes: the first three give the EN 1990 A2.4.4.2.1(4) cut-off, then all modes up to it.
     points = deck_points(case)
@@ -197,18 +211,6 @@ def _run(
     modes.cutoff_rule = cutoff_rule
     n0 = float(modes.frequencies_hz[0])
 
-    try:
-        trains = _trains(case, rs, path.parent)
-    except ValueError as exc:  # an unknown train or a bad train file: a problem of the case file
-        line = next(
-            (
-                r["line"]
-                for r in case_input_table(case, data, path.name)
-                if r["key"] == "analysis.trains"
-            ),
-            None,
-        )
-        raise CaseError([Problem(str(path), line, "analysis.trains", str(exc))]) from None
     speeds, resonances = _speeds(case, rs, trains, modes.frequencies_hz)
 
     zeta, zeta_source = _zeta(case, rs)

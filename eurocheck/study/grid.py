@@ -22,7 +22,16 @@ from typing import Any
 
 from ruamel.yaml import YAML
 
-from eurocheck.case import Case, CaseError, Problem, _line_of, _plain, parse_case_text, read_tree
+from eurocheck.case import (
+    Case,
+    CaseError,
+    Problem,
+    _line_of,
+    _plain,
+    parse_case_text,
+    read_input,
+    read_tree,
+)
 from eurocheck.study.spec import DERIVE_PREFIX, DERIVE_SUFFIX, StudyFile
 from eurocheck.units import UnitError, parse_quantity
 
@@ -186,7 +195,7 @@ def expand(study: StudyFile) -> Grid:
     """
     spec = study.spec
     base_path = study.base_path
-    base_data = base_path.read_bytes()
+    base_data = read_input(base_path)  # with the input limits of a case file
     base_tree = read_tree(base_data, str(base_path))
     base = _plain(base_tree)
     _absolute(base, base_path.parent)
@@ -238,13 +247,16 @@ def expand(study: StudyFile) -> Grid:
         doc["name"] = f"{doc.get('name', spec.study)} | {label}"
         text = dump(doc)
         case: Case | None = None
+        cell_name = f"cell {index}"
         try:
-            case = parse_case_text(text, f"cell {index}")
+            case = parse_case_text(text, cell_name)
         except CaseError as exc:
             problems += exc.problems
         for p in problems:
             where = _origin_of(p.path, origins)
-            if p.file == study.name:
+            if p.file not in (study.name, cell_name):  # in a file the cell refers to (a train)
+                k = (p.file, p.line, p.path, p.message)
+            elif p.file == study.name:
                 k = (p.file, p.line, p.path, p.message)
             elif where is not None:
                 k = (study.name, where.line, where.path, f"{p.path}: {p.message}")
@@ -345,6 +357,8 @@ def _derive(
             m = parse_quantity(mass, "kg/m")
         except (UnitError, TypeError):
             continue  # the case schema reports the bad span or mass at its own line
+        if not (L > 0 and m > 0):
+            continue  # likewise: no EI is derived from an invalid span or mass
         ei = stiffness_for_frequency(L, m, n0_hz)
         set_dotted(doc, key, f"{ei!r} N*m**2")
     return problems

@@ -11,6 +11,7 @@ others (the bending stiffness that gives a chosen first frequency). Problems are
 from __future__ import annotations
 
 import difflib
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -34,8 +35,10 @@ from eurocheck.case import (
     read_tree,
 )
 
-__all__ = ["DeriveStiffness", "StudyFile", "StudySpec", "check_key", "load_study"]
+__all__ = ["MAX_CELLS", "DeriveStiffness", "StudyFile", "StudySpec", "check_key", "load_study"]
 
+#: Most cells of a study (each cell is a full case run; the grid is built in memory).
+MAX_CELLS = 10_000
 #: Keys a study may derive, and the model of each derivation.
 DERIVABLE = ("bridge.bending_stiffness",)
 #: ``vary`` key of a derivation's target: ``derive.bridge.bending_stiffness.first_frequency``.
@@ -229,6 +232,21 @@ def _key_problems(plain: dict[str, Any], tree: CommentedMap, path: Path) -> list
                     )
                 )
     lengths = {k: len(v) for k, v in sections["vary"].items() if isinstance(v, list)}
+    cells = (
+        max(lengths.values(), default=0)
+        if plain.get("combine") == "zip"
+        else math.prod(lengths.values())
+    )
+    if cells > MAX_CELLS:
+        problems.append(
+            Problem(
+                name,
+                _key_line(tree, ("vary",)),
+                "vary",
+                f"the study has {cells} cells; at most {MAX_CELLS} are allowed (MAX_CELLS): "
+                "vary fewer values, or split the study",
+            )
+        )
     if plain.get("combine") == "zip" and len(set(lengths.values())) > 1:
         text = ", ".join(f"{k}: {n}" for k, n in lengths.items())
         problems.append(

@@ -20,10 +20,11 @@ from typing import Any
 import numpy as np
 from ruamel.yaml import YAML
 
+from eurocheck.case import CaseError, read_input, tree_problems
 from eurocheck.trains.train import Train
-from eurocheck.units import UnitError, parse_quantity, ureg
+from eurocheck.units import UnitError, check_units, parse_quantity, parse_unit, ureg
 
-__all__ = ["TrainFileError", "load_train_file", "parse_train_text"]
+__all__ = ["MAX_AXLES", "TrainFileError", "load_train_file", "parse_train_text"]
 
 #: Keys a YAML train file may have.
 KEYS = ("name", "aliases", "source", "notes", "units", "axles", "blocks", "regular_spacing")
@@ -33,6 +34,10 @@ BLOCK_KEYS = ("vehicle", "start", "axles", "repeat", "pitch")
 UNIT_KEYS = ("position", "load")
 
 _G_N = float(ureg.Quantity(1.0, "standard_gravity").to("m/s**2").magnitude)  # physical constant
+
+#: Most axles of one train (a 750 m freight train has a few hundred; the run time grows with the
+#: axles). ``repeat`` in ``blocks`` is refused before it is expanded.
+MAX_AXLES = 2_000
 
 
 class TrainFileError(ValueError):
@@ -78,8 +83,10 @@ def _unit_of(text: str, kind: str) -> str:
     """Check a unit written in ``units:``; return it (or raise UnitError)."""
     target = "m" if kind == "position" else "N"
     try:
-        u = ureg.Unit(str(text).strip())
-    except Exception:
+        u = parse_unit(str(text))
+    except UnitError as exc:
+        if "ambiguous" in str(exc):
+            raise
         raise UnitError(f"unknown unit {text!r} for {kind}") from None
     if kind == "load" and u.dimensionality == ureg.Unit("kg").dimensionality:
         return str(text)
@@ -111,10 +118,11 @@ def _value(value: Any, kind: str, unit: str | None) -> float:
     if kind == "load":
         try:
             q = ureg.Quantity(text)
-            if getattr(q, "dimensionality", None) == ureg.Unit("kg").dimensionality:
-                return float(q.to("kg").magnitude) * _G_N
         except Exception:
-            pass
+            q = None  # parse_quantity says why
+        if getattr(q, "dimensionality", None) == ureg.Unit("kg").dimensionality:
+            check_units(q, text)  # a load in 'ton' is refused, not read as short tons
+            return float(q.to("kg").magnitude) * _G_N
     return parse_quantity(text, target)
 
 
@@ -151,11 +159,20 @@ def _axle_pairs(
         if p < 0:
             problems.add(
                 line,
-                f"{where}[{i}]: axle load {item[1]!r} is negative; loads act downwards and are >= 0",
+                f"{where}[{i}]: axle load {item[1]!r} is negative; loads act downwards and are > 0",
             )
+            continue
+        if p == 0:
+            problems.add(line, f"{where}[{i}]: {_ZERO_LOAD.format(load=item[1])}")
             continue
         out.append((x, p, line))
     return out
+
+
+_ZERO_LOAD = (
+    "axle load {load!r} is zero: every axle of a train file carries load (> 0); an axle "
+    "without load has no effect on the bridge, remove it"
+)
 
 
 def _read_yaml_doc(doc: Any, path: str, problems: _Problems) -> dict[str, Any]:
@@ -284,6 +301,13 @@ def _read_blocks(
         local = _axle_pairs(
             block["axles"], f"blocks[{b}].axles", units, problems, _key_line(block, "axles")
         )
+        if len(out) + repeat * max(len(local), 1) > MAX_AXLES:
+            problems.add(
+                _key_line(block, "repeat") or bline,
+                f"blocks[{b}].repeat: {repeat} repeats give more than {MAX_AXLES} axles "
+                "(MAX_AXLES), more than any real train",
+            )
+            continue
         for k in range(repeat):
             out.extend((start + k * pitch + x, p, line) for x, p, line in local)
     return out
@@ -374,8 +398,11 @@ def _read_csv(text: str, problems: _Problems) -> dict[str, Any]:
             continue
         if p < 0:
             problems.add(
-                lineno, f"axle load {cells[cols['load']].strip()} is negative; loads are >= 0"
+                lineno, f"axle load {cells[cols['load']].strip()} is negative; loads are > 0"
             )
+            continue
+        if p == 0:
+            problems.add(lineno, _ZERO_LOAD.format(load=cells[cols["load"]].strip()))
             continue
         axles.append((x, p, lineno))
     if not axles and rows == []:
@@ -418,11 +445,16 @@ def parse_train_text(text: str, path: str, fmt: str = "yaml") -> Train:
             raise TrainFileError(
                 path, [(line, f"not valid YAML: {getattr(exc, 'problem', exc)}")]
             ) from None
+        too_big = tree_problems(doc, path, "train file")
+        if too_big:
+            raise TrainFileError(path, [(p.line or 0, p.message) for p in too_big])
         data = _read_yaml_doc(doc, path, problems)
     axles = data.get("axles") or []
     _check_order(axles, problems)
     if not axles and not problems.items:
         problems.add(0, "the train has no axles")
+    if len(axles) > MAX_AXLES:
+        problems.add(0, f"the train has {len(axles)} axles; at most {MAX_AXLES} (MAX_AXLES)")
     if problems.items:
         raise TrainFileError(path, sorted(problems.items, key=lambda t: t[0]))
     x = np.array([a[0] for a in axles])
@@ -468,5 +500,14 @@ def load_train_file(path: Path | str) -> Train:
         raise TrainFileError(
             str(path), [(0, f"unknown file type {suffix!r}; use .yaml, .yml or .csv")]
         )
-    text = path.read_text(encoding="utf-8")
+    try:
+        data = read_input(path, "train file")  # with the input limits (file size)
+    except CaseError as exc:
+        raise TrainFileError(str(path), [(0, p.message) for p in exc.problems]) from None
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise TrainFileError(
+            str(path), [(0, f"is not UTF-8 text (byte {exc.start}), expected a train file")]
+        ) from None
     return parse_train_text(text, str(path), "csv" if suffix == ".csv" else "yaml")

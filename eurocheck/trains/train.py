@@ -42,6 +42,10 @@ class Train:
             )
         if np.any(np.diff(x) < 0):
             raise ValueError(f"train {self.name!r}: axle positions must be ascending")
+        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(p))) or np.any(p < 0):
+            raise ValueError(f"train {self.name!r}: axle loads must be finite and >= 0")
+        if not p.sum() > 0:  # a train without load passes every check: refuse it
+            raise ValueError(f"train {self.name!r} carries no load (every axle load is 0)")
         object.__setattr__(self, "axle_positions_m", x - x[0])
         object.__setattr__(self, "axle_loads_n", p)
 

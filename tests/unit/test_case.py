@@ -137,11 +137,12 @@ def test_inconsistent_lists():
             "supports: [pinned, pinned]", "supports: [pinned, pinned, pinned]"
         )
     )
+    # each at its own key's line, not at `bridge:`
     assert out == [
-        "bridge.yaml:2: bridge: supports has 3 entries for 3 spans: give one per support line (4)"
+        "bridge.yaml:8: bridge.supports: 3 entries for 3 spans: give one per support line (4)"
     ]
     out = problems(replace("mass: 10 t/m", "mass: [10 t/m, 12 t/m]"))
-    assert out == ["bridge.yaml:2: bridge: mass has 2 values for 1 spans (give one value or 1)"]
+    assert out == ["bridge.yaml:5: bridge.mass: 2 values for 1 span (give one value or 1)"]
 
 
 def test_wrong_choice_lists_the_options():

@@ -279,11 +279,12 @@ def test_a_failing_cell_is_recorded_and_the_others_run(tmp_path):
     study = write(
         tmp_path,
         f"""\
-study: One train is unknown
+study: One cell cannot run (no mode below its cut-off; found by the modal analysis)
 base: {BASE}
 vary:
-  analysis.trains: [[HSLM-A1], [no-such-train]]
+  analysis.modes: [{{count: 3}}, {{max_frequency: 0.1 Hz}}]
 set:
+  analysis.trains: [HSLM-A1]
   analysis.models: [moving-force, moving-force+additional-damping]
   analysis.speeds: {{min: 200 km/h, max: 300 km/h, step: 25 km/h, refine: false}}
 """,
@@ -292,7 +293,7 @@ set:
     assert result.exit_code == 1, result.output
     df = pd.read_csv(tmp_path / "out" / "results.csv")
     assert list(df["status"]) == ["ok", "ok", "error", "error"]
-    assert "no-such-train" in df["error"].iloc[2]
+    assert "no natural frequency at or below 0.1 Hz" in df["error"].iloc[2]
     again = SerialExecutor()
     run_study(study, out=tmp_path / "out", executor=again, plot=False)
     assert again.submitted == 1  # a failed cell is tried again, the finished one is not

@@ -7,6 +7,7 @@ from __future__ import annotations
 import pytest
 
 from eurocheck.case import CaseError, parse_case_text
+from eurocheck.trains.real import TrainFileError, parse_train_text
 from eurocheck.units import UnitError, parse_quantity
 from tests.unit.test_case import GOOD
 
@@ -62,3 +63,15 @@ def test_ton_in_a_case_file_is_a_located_error():
     (problem,) = [str(p) for p in info.value.problems]
     assert problem.startswith("bridge.yaml:5: bridge.mass: '10 ton/m'")
     assert "US short ton" in problem and "write t" in problem
+
+
+@pytest.mark.parametrize(
+    "train",
+    [
+        "name: x\nunits: {position: m, load: ton}\naxles: [[0, 17], [3, 17]]\n",
+        "name: x\naxles: [[0 m, 17 ton], [3 m, 17 ton]]\n",
+    ],
+)
+def test_ton_in_a_train_file_is_refused(train):
+    with pytest.raises(TrainFileError, match=r"ambiguous.*write t"):
+        parse_train_text(train, "t.yaml")

@@ -1,0 +1,323 @@
+"""Checks of a case file beyond its schema: what it refers to, and what it asks the solver for.
+
+The schema (:mod:`eurocheck.case`) checks each value on its own. These checks need the rules or
+the train catalogue, or several values at once, and are cheap (no modal analysis): train names and
+train files (found, readable, carrying load), the national annex and the overlay files, the speed
+range once its defaults are filled in from the rules (EN 1991-2 6.4.6.2), and the size of the model
+(output points, elements, speeds). They work on the raw document, so that a value the schema
+refuses only skips the checks that need it, and every problem is reported in one go with the
+schema's problems, each at its line.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+from eurocheck.case import (
+    CaseError,
+    Problem,
+    _line_of,
+    _yaml,
+    read_input,
+    tree_problems,
+)
+from eurocheck.units import UnitError, parse_quantity
+
+__all__ = [
+    "MAX_DECK_POINTS",
+    "MAX_ELEMENTS",
+    "MAX_SPEEDS",
+    "MIN_INTERVALS_PER_SPAN",
+    "reference_problems",
+]
+
+#: Most output points along the deck (each one is a row of every envelope and figure).
+MAX_DECK_POINTS = 10_000
+#: Fewest intervals between output points per span: ``deck_point_spacing`` is at most a tenth
+#: of the shortest span (coarser, a mode shape can vanish at every point and peaks are missed).
+MIN_INTERVALS_PER_SPAN = 10
+#: Most finite elements when ``bridge.element_length`` is given.
+MAX_ELEMENTS = 10_000
+#: Most speeds of the sweep (before the refinement around resonant speeds).
+MAX_SPEEDS = 2_000
+
+_HSLM_B = re.compile(r"^\s*HSLM[-_ ]?B\s*$", re.IGNORECASE)
+
+
+def reference_problems(doc: Any, tree: Any, name: str, base_dir: Path) -> list[Problem]:
+    """Every problem of the case document ``doc`` (its plain form; ``tree`` has the lines) that
+    needs the rules, the trains or several values at once; ``[]`` when there is none."""
+    if not isinstance(doc, dict):
+        return []
+    problems: list[Problem] = []
+
+    def add(loc: tuple[Any, ...], message: str, file: str | None = None) -> None:
+        problems.append(Problem(file or name, _line_of(tree, loc), _dotted(loc), message))
+
+    rules = _rules(doc, base_dir, add, problems)
+    _trains(doc, base_dir, rules, add, problems)
+    _speeds(doc, rules, add)
+    _model_size(doc, add)
+    return problems
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def _get(doc: Any, *keys: str, default: Any = None) -> Any:
+    for key in keys:
+        if not isinstance(doc, dict) or key not in doc:
+            return default
+        doc = doc[key]
+    return doc
+
+
+def _si(value: Any, unit: str) -> float | None:
+    """``value`` in SI when it is a valid positive quantity, else ``None`` (the schema says why)."""
+    if value is None:
+        return None
+    try:
+        out = parse_quantity(value, unit)
+    except (UnitError, TypeError):
+        return None
+    return out if out > 0 else None
+
+
+def _dotted(loc: tuple[Any, ...]) -> str:
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def _kmh(v_ms: float) -> str:
+    return f"{v_ms * 3.6:.4g} km/h"
+
+
+# --------------------------------------------------------------------------- rules
+
+
+@lru_cache(maxsize=8)
+def _shipped_rules(annex: str | None):
+    """The shipped rules with a shipped annex (cached: the files are part of the package)."""
+    from eurocheck.checks import load_ruleset
+
+    return load_ruleset(annex=annex)
+
+
+def _rules(doc: dict, base_dir: Path, add, problems: list[Problem]):
+    """The rules in effect, or the shipped rules when the annex or an overlay is in error."""
+    from eurocheck.checks import RuleError, load_ruleset
+    from eurocheck.checks.overlay import annex_names, annex_path
+
+    annex = _get(doc, "rules", "annex")
+    overlays = _get(doc, "rules", "overlays", default=[])
+    ok = True
+    if annex is not None and not isinstance(annex, str):
+        annex, ok = None, False  # the schema reports it
+    if isinstance(annex, str):
+        if annex not in annex_names():
+            try:
+                annex_path(annex)
+            except RuleError as exc:
+                add(("rules", "annex"), str(exc))
+            annex, ok = None, False
+    paths: list[Path] = []
+    if not isinstance(overlays, list):
+        overlays, ok = [], False
+    for i, item in enumerate(overlays):
+        if not isinstance(item, str):
+            ok = False
+            continue
+        path = (base_dir / item).resolve()
+        if not path.exists():
+            add(("rules", "overlays", i), f"no such overlay file {path}")
+            ok = False
+        elif path.is_dir():
+            add(("rules", "overlays", i), f"{path} is a folder, expected an overlay file (.yaml)")
+            ok = False
+        elif not _overlay_readable(path, problems):
+            add(("rules", "overlays", i), f"the overlay file {path} cannot be used (see below)")
+            ok = False
+        paths.append(path)
+    if not ok:
+        return _shipped_rules(None)
+    if not paths:
+        return _shipped_rules(annex)
+    try:
+        return load_ruleset(annex=annex, overlays=paths)
+    except (RuleError, ValueError, KeyError, TypeError) as exc:
+        text = str(exc).strip("'\"").removeprefix("invalid overlay:").strip()
+        for line in filter(None, (ln.strip() for ln in text.splitlines())):
+            add(("rules", "overlays"), line)
+        return _shipped_rules(None)
+
+
+def _overlay_readable(path: Path, problems: list[Problem]) -> bool:
+    """Read an overlay file with the case file's limits (size, aliases, text length) before the
+    rules loader does; add its problems."""
+    try:
+        data = read_input(path, "overlay file")
+        text = data.decode("utf-8-sig")
+    except CaseError as exc:
+        problems.extend(exc.problems)
+        return False
+    except UnicodeDecodeError as exc:
+        problems.append(Problem(str(path), None, "", f"is not UTF-8 text (byte {exc.start})"))
+        return False
+    try:
+        tree = _yaml().load(text)
+    except Exception:  # malformed YAML: the rules loader says where
+        return True
+    found = tree_problems(tree, str(path), "overlay file")
+    problems.extend(found)
+    return not found
+
+
+# --------------------------------------------------------------------------- trains
+
+
+def _trains(doc: dict, base_dir: Path, rules, add, problems: list[Problem]) -> None:
+    from eurocheck.trains.catalogue import resolve_trains
+    from eurocheck.trains.real import TrainFileError
+
+    trains = _get(doc, "analysis", "trains", default=["HSLM-A"])
+    if not isinstance(trains, list):
+        return
+    hb = _get(doc, "analysis", "hslm_b")
+    n, d = _get(hb, "N"), _si(_get(hb, "d"), "m")
+    hslm_b = (n, d) if isinstance(n, int) and not isinstance(n, bool) and n >= 1 and d else None
+    for i, item in enumerate(trains):
+        if not isinstance(item, str) or not item.strip():
+            continue  # the schema reports it
+        if _HSLM_B.match(item) and hslm_b is None:
+            continue  # the schema reports a missing or invalid analysis.hslm_b
+        loc = ("analysis", "trains", i)
+        try:
+            found = resolve_trains([item], rules, hslm_b=hslm_b, base_dir=base_dir)
+        except TrainFileError as exc:
+            add(
+                loc, f"the train file {exc.path} has {len(exc.problems)} problem(s), listed with it"
+            )
+            problems.extend(
+                Problem(exc.path, line or None, "", message) for line, message in exc.problems
+            )
+            continue
+        except FileNotFoundError:
+            path = Path(item.strip())
+            path = path if path.is_absolute() else base_dir / path
+            add(loc, f"no such train file {path.resolve()}")
+            continue
+        except (ValueError, KeyError, OSError) as exc:
+            add(loc, str(exc).strip("'\""))
+            continue
+        for train in found:
+            if not train.total_load_n > 0:
+                add(loc, f"the train {train.name!r} carries no load (every axle load is 0)")
+                break
+
+
+# --------------------------------------------------------------------------- speeds
+
+
+def _speeds(doc: dict, rules, add) -> None:
+    """EN 1991-2 6.4.6.2: the speed range with its defaults from the rules, and its size."""
+    from eurocheck.checks.en1991_2 import speed_range
+
+    v_line = _si(_get(doc, "line", "max_line_speed"), "m/s")
+    speeds = _get(doc, "analysis", "speeds", default={})
+    if not isinstance(speeds, dict):
+        return
+    given_min, given_max = _si(speeds.get("min"), "m/s"), _si(speeds.get("max"), "m/s")
+    if ("min" in speeds and given_min is None) or ("max" in speeds and given_max is None):
+        return  # the schema reports the bad bound
+    if given_min is not None and given_max is not None:
+        v_min, v_max = given_min, given_max  # their order is checked by the schema
+    else:
+        if v_line is None:
+            return
+        try:
+            default_min, default_max = speed_range(v_line, rules)
+            factor = float(rules.param("en1991-2.speed-range", "design_speed_factor"))
+        except (KeyError, ValueError, TypeError):
+            return
+        v_min = given_min if given_min is not None else default_min
+        v_max = given_max if given_max is not None else default_max
+        if v_min > v_max and given_min is not None:
+            add(
+                ("analysis", "speeds", "min"),
+                f"min {_kmh(given_min)} is above the default max {_kmh(default_max)} "
+                f"({factor:g} × line.max_line_speed, EN 1991-2 6.4.6.2); give analysis.speeds.max "
+                "as well, or a lower min",
+            )
+            return
+        if v_min > v_max:
+            add(
+                ("analysis", "speeds", "max"),
+                f"max {_kmh(given_max)} is below the default min {_kmh(default_min)} "
+                "(EN 1991-2 6.4.6.2); give analysis.speeds.min as well, or a higher max",
+            )
+            return
+    if v_min > v_max:
+        return
+    step = _si(speeds.get("step", "5 km/h"), "m/s")
+    if step is None:
+        return
+    count = math.floor((v_max - v_min) / step + 1e-9) + 1
+    if count > MAX_SPEEDS:
+        add(
+            ("analysis", "speeds", "step") if "step" in speeds else ("analysis", "speeds"),
+            f"the step {_kmh(step)} gives {count} speeds from {_kmh(v_min)} to {_kmh(v_max)}; at "
+            f"most {MAX_SPEEDS} are allowed (MAX_SPEEDS): use a larger step (the refinement "
+            "around resonant speeds is added anyway)",
+        )
+
+
+# --------------------------------------------------------------------------- model size
+
+
+def _model_size(doc: dict, add) -> None:
+    spans_raw = _get(doc, "bridge", "spans")
+    if not isinstance(spans_raw, list) or not spans_raw:
+        return
+    spans = [_si(s, "m") for s in spans_raw]
+    if any(s is None for s in spans):
+        return
+    shortest = min(spans)
+    spacing_raw = _get(doc, "analysis", "deck_point_spacing")
+    spacing = _si(spacing_raw, "m")
+    if spacing_raw is not None and spacing is None:
+        return
+    if spacing is not None and spacing > shortest / MIN_INTERVALS_PER_SPAN * (1 + 1e-9):
+        add(
+            ("analysis", "deck_point_spacing"),
+            f"{spacing_raw!r} is more than 1/{MIN_INTERVALS_PER_SPAN} of the shortest span "
+            f"({shortest:g} m; MIN_INTERVALS_PER_SPAN): with so few output points a mode shape "
+            "can vanish at every point and the peak response is missed; use at most "
+            f"{shortest / MIN_INTERVALS_PER_SPAN:.4g} m (default: ≤ L/20 and ≤ 0.5 m)",
+        )
+        return
+    points = 1 + sum(max(1, math.ceil(s / (spacing or min(s / 20.0, 0.5)) - 1e-9)) for s in spans)
+    if points > MAX_DECK_POINTS:
+        where = ("analysis", "deck_point_spacing") if spacing else ("bridge", "spans")
+        add(
+            where,
+            f"the deck of {sum(spans):g} m gets {points} output points at "
+            f"{'this' if spacing else 'the default'} spacing; at most {MAX_DECK_POINTS} are "
+            "allowed (MAX_DECK_POINTS): give a larger analysis.deck_point_spacing",
+        )
+    element_raw = _get(doc, "bridge", "element_length")
+    element = _si(element_raw, "m")
+    if element is not None:
+        n = sum(max(1, math.ceil(s / element - 1e-9)) for s in spans)
+        if n > MAX_ELEMENTS:
+            add(
+                ("bridge", "element_length"),
+                f"{element_raw!r} gives {n} finite elements; at most {MAX_ELEMENTS} are allowed "
+                "(MAX_ELEMENTS): give a larger element_length, or omit it (default: from the "
+                "highest mode kept)",
+            )
