@@ -89,13 +89,16 @@ def run_cmd(case: Path, out: Path | None, jobs: int, quiet: bool, formats: str) 
         out_dir = out or default_out_dir(case)
         written = write_outputs(run, out_dir, wanted)
     except CaseError as exc:
-        for problem in exc.problems:
-            err.print(str(problem), markup=False)
+        for problem in exc.problems:  # one line each, never wrapped: file:line: key: message
+            err.print(str(problem), markup=False, soft_wrap=True)
         n = len(exc.problems)
         err.print(
             f"eurocheck: {n} problem{'s' if n > 1 else ''} in the case file; nothing was written."
         )
         sys.exit(2)
+    except KeyboardInterrupt:  # not "a check fails" (1): the shell's code for an interrupt
+        err.print("eurocheck: interrupted; nothing was written.", markup=False)
+        sys.exit(130)
     except Exception as exc:
         if type(exc).__name__ == "RunError":
             err.print(f"eurocheck: the run could not complete: {exc}", markup=False)
@@ -182,11 +185,24 @@ def _fmt(value, unit: str) -> str:
 def init_cmd(path: Path, force: bool) -> None:
     from eurocheck.resources import data_dir
 
+    if path.is_dir():
+        click.echo(
+            f"eurocheck: {path} is a folder; give the path of the case file to write", err=True
+        )
+        sys.exit(2)
     if path.exists() and not force:
         click.echo(f"eurocheck: {path} exists; use --force to overwrite", err=True)
         sys.exit(2)
+    folder = path.parent
+    if not folder.is_dir():
+        click.echo(f"eurocheck: cannot write {path}: no folder {folder}", err=True)
+        sys.exit(2)
     example = data_dir("templates") / "case-example.yaml"
-    path.write_text(example.read_text(encoding="utf-8"), encoding="utf-8")
+    try:
+        path.write_text(example.read_text(encoding="utf-8"), encoding="utf-8")
+    except OSError as exc:
+        click.echo(f"eurocheck: cannot write {path}: {exc.strerror or exc}", err=True)
+        sys.exit(2)
     click.echo(f"wrote {path}; run it with: eurocheck {path}")
 
 

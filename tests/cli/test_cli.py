@@ -142,7 +142,7 @@ def test_failed_run_leaves_previous_outputs_and_no_temp(tmp_path: Path, quick_ca
     assert proc.returncode == 2, proc.stderr
     assert "NO-SUCH-TRAIN" in proc.stderr
     assert (
-        "x.yaml:15: analysis.trains: unknown train" in proc.stderr
+        "x.yaml:15: analysis.trains[0]: unknown train" in proc.stderr
     )  # located like any input error
     assert sorted(p.name for p in tmp_path.iterdir()) == ["x.yaml"]
 

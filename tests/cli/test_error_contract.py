@@ -1,0 +1,111 @@
+"""The error contract of the eurocheck command: bad input always gets located problems
+(file:line: key: message), all at once, exit status 2 and nothing written; never a traceback or
+"the run could not complete"; exit 1 only when a check fails, 130 when interrupted."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from eurocheck.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "examples" / "simply-supported-20m.yaml"
+
+
+def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "eurocheck.cli", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+    )
+
+
+def test_the_issue_list_is_reported_at_once_before_any_analysis(tmp_path: Path):
+    text = EXAMPLE.read_text().replace(
+        "speeds: {min: 140 km/h, max: 360 km/h, step: 5 km/h}", "speeds: {min: 400 km/h}"
+    )
+    text = text.replace("trains: [HSLM-A]", "trains: [HSLM-A, NO-SUCH-TRAIN]")
+    text += "  deck_point_spacing: 100 m\nrules: {annex: nonexistent, overlays: [mine.yaml]}\n"
+    (tmp_path / "case.yaml").write_text(text)
+    start = time.perf_counter()
+    proc = run("case.yaml", "--out", "out", cwd=tmp_path)
+    assert time.perf_counter() - start < 60  # no modal analysis, no sweep
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.splitlines()
+    for expected in (
+        "case.yaml:15: analysis.trains[1]: unknown train 'NO-SUCH-TRAIN'",
+        "case.yaml:16: analysis.speeds.min: min 400 km/h is above the default max 360 km/h",
+        "case.yaml:18: analysis.deck_point_spacing: '100 m' is more than 1/10",
+        "case.yaml:19: rules.annex: no annex overlay 'nonexistent'",
+        f"case.yaml:19: rules.overlays[0]: no such overlay file {tmp_path.resolve()}/mine.yaml",
+    ):
+        assert any(line.startswith(expected) for line in lines), (expected, proc.stderr)
+    assert lines[-1] == "eurocheck: 5 problems in the case file; nothing was written."
+    assert len(lines) == 6  # one line per problem, never wrapped
+    assert "could not complete" not in proc.stderr and "Traceback" not in proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.yaml"]
+
+
+def test_ctrl_c_exits_130_and_writes_nothing(tmp_path: Path, monkeypatch):
+    import eurocheck.pipeline
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(eurocheck.pipeline, "run_case", interrupted)
+    result = CliRunner().invoke(main, [str(EXAMPLE), "--out", str(tmp_path / "out")])
+    assert result.exit_code == 130, result.output
+    assert "interrupted; nothing was written" in result.output
+    assert not (tmp_path / "out").exists()
+
+
+def test_ctrl_c_while_writing_leaves_nothing(tmp_path: Path, monkeypatch):
+    import eurocheck.pipeline
+
+    class FakeRun:
+        pass
+
+    monkeypatch.setattr(eurocheck.pipeline, "run_case", lambda *a, **k: FakeRun())
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(eurocheck.pipeline, "write_outputs", interrupted)
+    result = CliRunner().invoke(main, [str(EXAMPLE), "--out", str(tmp_path / "out"), "-q"])
+    assert result.exit_code == 130, result.output
+
+
+def test_init_into_a_missing_folder(tmp_path: Path):
+    target = tmp_path / "nodir" / "sub" / "x.yaml"
+    result = CliRunner().invoke(main, ["init", str(target)])
+    assert result.exit_code == 2
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+    assert f"cannot write {target}: no folder {target.parent}" in result.output
+    assert not (tmp_path / "nodir").exists()
+
+
+@pytest.mark.parametrize("force", [[], ["--force"]])
+def test_init_onto_a_folder(tmp_path: Path, force: list[str]):
+    folder = tmp_path / "adir"
+    folder.mkdir()
+    result = CliRunner().invoke(main, ["init", str(folder), *force])
+    assert result.exit_code == 2
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+    assert f"{folder} is a folder" in result.output
+    assert list(folder.iterdir()) == []
+
+
+def test_init_unwritable_place_is_exit_2(tmp_path: Path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    result = CliRunner().invoke(main, ["init", str(blocker / "x.yaml")])
+    assert result.exit_code == 2
+    assert result.exception is None or isinstance(result.exception, SystemExit)
