@@ -35,12 +35,14 @@ __all__ = [
     "reference_problems",
 ]
 
-#: Most output points along the deck (each one is a row of every envelope and figure).
-MAX_DECK_POINTS = 10_000
+#: Most output points along the deck (each one is a row of every envelope and figure; memory
+#: and run time grow with them): 50 spans of 40 m at the default spacing of 0.5 m.
+MAX_DECK_POINTS = 4_000
 #: Fewest intervals between output points per span: ``deck_point_spacing`` is at most a tenth
 #: of the shortest span (coarser, a mode shape can vanish at every point and peaks are missed).
 MIN_INTERVALS_PER_SPAN = 10
-#: Most finite elements when ``bridge.element_length`` is given.
+#: Most finite elements (when ``bridge.element_length`` is given; by default at least one per
+#: 0.5 m of deck, DEFAULT_MAX_ELEMENT_M).
 MAX_ELEMENTS = 10_000
 #: Most speeds of the sweep (before the refinement around resonant speeds).
 MAX_SPEEDS = 2_000
@@ -62,6 +64,7 @@ def reference_problems(doc: Any, tree: Any, name: str, base_dir: Path) -> list[P
     _trains(doc, base_dir, rules, add, problems)
     _speeds(doc, rules, add)
     _model_size(doc, add)
+    _supports(doc, add)
     return problems
 
 
@@ -312,6 +315,17 @@ def _model_size(doc: dict, add) -> None:
         )
     element_raw = _get(doc, "bridge", "element_length")
     element = _si(element_raw, "m")
+    if element_raw is None:
+        from eurocheck.structure.beam import DEFAULT_MAX_ELEMENT_M
+
+        n = sum(math.ceil(s / DEFAULT_MAX_ELEMENT_M - 1e-9) for s in spans)
+        if n > MAX_ELEMENTS:
+            add(
+                ("bridge", "spans"),
+                f"the deck of {sum(spans):g} m needs at least {n} finite elements (at most "
+                f"{DEFAULT_MAX_ELEMENT_M:g} m each); at most {MAX_ELEMENTS} are allowed "
+                "(MAX_ELEMENTS)",
+            )
     if element is not None:
         n = sum(max(1, math.ceil(s / element - 1e-9)) for s in spans)
         if n > MAX_ELEMENTS:
@@ -321,3 +335,45 @@ def _model_size(doc: dict, add) -> None:
                 "(MAX_ELEMENTS): give a larger element_length, or omit it (default: from the "
                 "highest mode kept)",
             )
+
+
+# --------------------------------------------------------------------------- supports
+
+
+def _supports(doc: dict, add) -> None:
+    """The deck must not be a mechanism: rigid-body motion needs a vertical restraint at two
+    support lines, or at one with a rotational restraint (the beam is continuous)."""
+    supports = _get(doc, "bridge", "supports")
+    if not isinstance(supports, list) or len(supports) < 2:
+        return
+    vertical = rotational = 0
+    for s in supports:
+        if s == "pinned":
+            vertical += 1
+        elif s == "fixed":
+            vertical, rotational = vertical + 1, rotational + 1
+        elif isinstance(s, dict):
+            kv, kr = s.get("vertical"), s.get("rotational")
+            if kv is None:
+                vertical += 1
+            else:
+                try:
+                    k = parse_quantity(kv, "N/m")
+                except (UnitError, TypeError):
+                    return  # the schema reports it
+                vertical += k > 0
+            if kr is not None:
+                try:
+                    k = parse_quantity(kr, "N*m")
+                except (UnitError, TypeError):
+                    return
+                rotational += k > 0
+        else:
+            return  # the schema reports it
+    if not (vertical >= 2 or (vertical >= 1 and rotational >= 1)):
+        add(
+            ("bridge", "supports"),
+            f"the deck is a mechanism ({vertical} support line{'s' if vertical != 1 else ''} "
+            "with vertical restraint): give a vertical restraint (pinned, fixed, or a vertical "
+            "spring > 0) at two support lines, or at one that is also fixed against rotation",
+        )

@@ -163,3 +163,30 @@ def test_a_section_given_as_a_list_is_named_in_words():
     assert out[0].endswith(", got a list")
     (msg,) = problems("- a\n- b\n")
     assert msg == "bridge.yaml:1: expected a mapping of keys (name:, bridge:, ...), found a list"
+
+
+@pytest.mark.parametrize(
+    ("supports", "vertical"),
+    [
+        ("[{vertical: 0 N/m}, {vertical: 0 N/m}]", 0),
+        ("[pinned, {vertical: 0 N/m}]", 1),
+        ("[{vertical: 0 N/m, rotational: 1e10 N*m}, {vertical: 0 N/m}]", 0),
+    ],
+)
+def test_a_deck_that_is_a_mechanism_is_refused_at_its_supports(supports, vertical):
+    (msg,) = problems(GOOD.replace("supports: [pinned, pinned]", f"supports: {supports}"))
+    assert msg.startswith(
+        f"bridge.yaml:8: bridge.supports: the deck is a mechanism ({vertical} support line"
+    )
+
+
+@pytest.mark.parametrize(
+    "supports",
+    [
+        "[fixed, {vertical: 0 N/m}]",  # a cantilever
+        "[{vertical: 2e9 N/m}, {vertical: 2e9 N/m}]",
+        "[{rotational: 1e10 N*m}, pinned]",
+    ],
+)
+def test_stable_supports_load(supports):
+    parse_case_text(GOOD.replace("supports: [pinned, pinned]", f"supports: {supports}"))

@@ -178,3 +178,12 @@ def test_a_study_alias_bomb_and_too_many_cells(tmp_path: Path):
         f"{study}:3: vary: the study has 10201 cells; at most {MAX_CELLS} are allowed "
         "(MAX_CELLS): vary fewer values, or split the study"
     )
+
+
+def test_a_deck_too_long_for_the_default_elements():
+    text = GOOD.replace("spans: [20 m]", "spans: [6 km]").replace(
+        "models: [moving-force]", "models: [moving-force]\n  deck_point_spacing: 100 m"
+    )
+    (msg,) = problems(text)
+    assert msg.startswith("bridge.yaml:3: bridge.spans: the deck of 6000 m needs at least 12000")
+    assert "MAX_ELEMENTS" in msg
