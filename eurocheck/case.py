@@ -435,22 +435,24 @@ def read_input(path: str | Path, what: str = "case file") -> bytes:
             data = fh.read(MAX_FILE_BYTES + 1)  # never more than the limit into memory
     except OSError as exc:
         raise CaseError([Problem(name, None, "", f"cannot be read: {exc.strerror}")]) from None
-    if len(data) > MAX_FILE_BYTES:
-        raise CaseError([_too_large(name, path.stat().st_size, what)])
+    if len(data) > MAX_FILE_BYTES:  # (a device or pipe has no size: say "more than")
+        raise CaseError([_too_large(name, max(path.stat().st_size, len(data)), what)])
     return data
 
 
 def _too_large(name: str, size: int, what: str = "case file") -> Problem:
     given, limit = _size_text(size), _size_text(MAX_FILE_BYTES)
-    if given == limit:
+    if size == MAX_FILE_BYTES + 1:
+        given = f"more than {limit}"
+    elif given == limit:
         given = f"{size} bytes"
     article = "an" if what[:1] in "aeiou" else "a"
     return Problem(
         name,
         None,
         "",
-        f"is {given}, larger than the {limit} {article} {what} may have (MAX_FILE_BYTES); "
-        "is it the right file?",
+        f"is {given}; {article} {what} may have at most {limit} (MAX_FILE_BYTES): is it the "
+        "right file?",
     )
 
 
@@ -548,6 +550,18 @@ def _parse_yaml(data: bytes | str, name: str) -> CommentedMap:
         with warnings.catch_warnings():  # e.g. a reused anchor: harmless, and not for stderr
             warnings.simplefilter("ignore")
             tree = _yaml().load(text)
+    except RecursionError:
+        raise CaseError(
+            [
+                Problem(
+                    name,
+                    None,
+                    "",
+                    "is nested too deeply (lists or mappings hundreds of levels inside each "
+                    "other), expected a case file",
+                )
+            ]
+        ) from None
     except Exception as exc:  # ruamel raises many error types; all carry a problem mark
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         line = mark.line + 1 if mark is not None else None

@@ -70,8 +70,8 @@ def test_a_large_file_is_not_read(tmp_path: Path):
     assert time.perf_counter() - start < 2.0
     (problem,) = info.value.problems
     assert str(problem) == (
-        f"{path}: is 50 MiB, larger than the 1 MiB a case file may have (MAX_FILE_BYTES); "
-        "is it the right file?"
+        f"{path}: is 50 MiB; a case file may have at most 1 MiB (MAX_FILE_BYTES): is it the "
+        "right file?"
     )
     (msg,) = problems(b"x" * (MAX_FILE_BYTES + 1))  # text given directly, too
     assert "MAX_FILE_BYTES" in msg
@@ -155,7 +155,10 @@ def test_a_large_overlay_is_not_read(tmp_path: Path):
     case.write_text(GOOD + "rules: {overlays: [big.yaml]}\n")
     with pytest.raises(CaseError) as info:
         load_case(case)
-    assert any("an overlay file may have (MAX_FILE_BYTES)" in str(p) for p in info.value.problems)
+    assert any(
+        "an overlay file may have at most 1 MiB (MAX_FILE_BYTES)" in str(p)
+        for p in info.value.problems
+    )
 
 
 def test_a_study_alias_bomb_and_too_many_cells(tmp_path: Path):
@@ -187,3 +190,18 @@ def test_a_deck_too_long_for_the_default_elements():
     (msg,) = problems(text)
     assert msg.startswith("bridge.yaml:3: bridge.spans: the deck of 6000 m needs at least 12000")
     assert "MAX_ELEMENTS" in msg
+
+
+def test_deep_nesting_is_said_in_words():
+    (msg,) = problems(GOOD + "x: " + "[" * 5000 + "]" * 5000 + "\n")
+    assert msg == (
+        "bridge.yaml: is nested too deeply (lists or mappings hundreds of levels inside each "
+        "other), expected a case file"
+    )
+
+
+def test_a_device_without_size_is_not_read_whole():
+    with pytest.raises(CaseError) as info:
+        load_case("/dev/zero")
+    (problem,) = info.value.problems
+    assert str(problem).startswith("/dev/zero: is more than 1 MiB; a case file may have at most")
