@@ -177,8 +177,52 @@ def _overlay_readable(path: Path, problems: list[Problem]) -> bool:
     except Exception:  # malformed YAML: the rules loader says where
         return True
     found = tree_problems(tree, str(path), "overlay file")
+    if not found:
+        found = _ambiguous_units(tree, str(path))
     problems.extend(found)
     return not found
+
+
+_QUANTITY = re.compile(r"^\s*[-+]?(\d|\.\d)")
+#: Keys of a rule whose values (or the values of their mapping) are units written alone.
+_UNIT_KEYS = {"unit", "columns", "inputs"}
+
+
+def _ambiguous_units(tree: Any, name: str) -> list[Problem]:
+    """Quantities and units of an overlay written with an ambiguous unit (``ton``): the rules
+    loader reads them with pint directly, so they are refused here, at their line."""
+    from eurocheck.units import check_units, ureg
+
+    out: list[Problem] = []
+    stack: list[tuple[Any, int | None, str, bool]] = [(tree, 1, "", False)]
+    while stack:
+        node, line, where, is_unit = stack.pop()
+        if isinstance(node, dict):
+            for key, value in node.items():
+                unit_key = str(key) in _UNIT_KEYS or is_unit
+                sub = f"{where}.{key}" if where else str(key)
+                stack.append((value, _lc_line(node, key, line), sub, unit_key))
+        elif isinstance(node, list):
+            for i, value in enumerate(node):
+                stack.append((value, _lc_line(node, i, line), f"{where}[{i}]", is_unit))
+        elif isinstance(node, str) and (is_unit or _QUANTITY.match(node)):
+            try:
+                parsed = ureg.Quantity(node.replace("·", "*"))
+            except Exception:
+                continue  # not a quantity (a word, a formula)
+            try:
+                check_units(parsed, node)
+            except UnitError as exc:
+                out.append(Problem(name, line, where, str(exc)))
+    return sorted(out, key=lambda p: (p.line or 0, p.path))
+
+
+def _lc_line(node: Any, key: Any, default: int | None) -> int | None:
+    try:
+        entry = node.lc.data[key]
+    except (AttributeError, KeyError, IndexError, TypeError):
+        return default
+    return int(entry[2] if len(entry) > 2 and entry[2] is not None else entry[0]) + 1
 
 
 # --------------------------------------------------------------------------- trains

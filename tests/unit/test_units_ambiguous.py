@@ -75,3 +75,22 @@ def test_ton_in_a_case_file_is_a_located_error():
 def test_ton_in_a_train_file_is_refused(train):
     with pytest.raises(TrainFileError, match=r"ambiguous.*write t"):
         parse_train_text(train, "t.yaml")
+
+
+def test_ton_in_an_overlay_is_refused_at_its_line(tmp_path):
+    from eurocheck.case import load_case
+
+    (tmp_path / "mine.yaml").write_text(
+        "changes:\n  en1991-2.hslm-b:\n    params:\n      P: 19 ton\n"
+    )
+    case = tmp_path / "bridge.yaml"
+    case.write_text(GOOD + "rules: {overlays: [mine.yaml]}\n")
+    with pytest.raises(CaseError) as info:
+        load_case(case)
+    out = [str(p) for p in info.value.problems]
+    assert out[1] == (
+        f"{tmp_path}/mine.yaml:4: changes.en1991-2.hslm-b.params.P: '19 ton': the unit 'ton' is "
+        "ambiguous (pint reads it as the US short ton (907.18 kg)); write t (or tonne, Mg) for "
+        "metric tonnes of 1000 kg"
+    )
+    assert out[0].startswith(f"{case}:17: rules.overlays[0]: the overlay file")
