@@ -256,8 +256,11 @@ def _trains(doc: dict, base_dir: Path, rules, add, problems: list[Problem]) -> N
             continue
         except FileNotFoundError:
             path = Path(item.strip())
-            path = path if path.is_absolute() else base_dir / path
-            add(loc, f"no such train file {path.resolve()}")
+            path = (path if path.is_absolute() else base_dir / path).resolve()
+            if path.is_dir():
+                add(loc, f"{path} is a folder, expected a train file (.yaml or .csv)")
+            else:
+                add(loc, f"no such train file {path}")
             continue
         except (ValueError, KeyError, OSError) as exc:
             add(loc, str(exc).strip("'\""))

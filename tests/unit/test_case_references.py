@@ -190,3 +190,13 @@ def test_a_deck_that_is_a_mechanism_is_refused_at_its_supports(supports, vertica
 )
 def test_stable_supports_load(supports):
     parse_case_text(GOOD.replace("supports: [pinned, pinned]", f"supports: {supports}"))
+
+
+def test_a_train_folder_is_named_as_a_folder(tmp_path):
+    (tmp_path / "trains").mkdir()
+    case = write(tmp_path, GOOD.replace("trains: [HSLM-A]", "trains: [trains/]"))
+    (msg,) = problems_of(case)
+    assert msg == (
+        f"{case}:14: analysis.trains[0]: {tmp_path.resolve()}/trains is a folder, expected a "
+        "train file (.yaml or .csv)"
+    )
