@@ -181,6 +181,11 @@ def _run(
     points = deck_points(case)
     first = modal_analysis(build_bridge(case), n_modes=3, points_m=points)
     cutoff, cutoff_rule = checks.frequency_cutoff(list(first.frequencies_hz), rs)
+    # the mode that may define the cut-off (n3) is kept by its index, not by a frequency
+    # comparison across two eigen-solves on different meshes
+    n_keep = max(
+        case.analysis.modes.count or 0, int(rs.param("en1990-a2.frequency-cutoff", "mode_index"))
+    )
     if case.analysis.modes.max_frequency is not None:
         user = case.analysis.modes.max_frequency
         if user < cutoff:
@@ -190,10 +195,9 @@ def _run(
             )
         cutoff_rule = f"user: {user:g} Hz (EN cut-off {cutoff_rule})"
         cutoff = user
+        n_keep = case.analysis.modes.count
     beam = build_bridge(case, max_frequency_hz=cutoff)
-    modes = modal_analysis(
-        beam, max_frequency_hz=cutoff, n_modes=case.analysis.modes.count, points_m=points
-    )
+    modes = modal_analysis(beam, max_frequency_hz=cutoff, n_modes=n_keep, points_m=points)
     modes.cutoff_rule = cutoff_rule
     n0 = float(modes.frequencies_hz[0])
 

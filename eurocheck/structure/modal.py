@@ -17,9 +17,15 @@ import scipy.sparse.linalg as spla
 from eurocheck.response import Modes
 from eurocheck.structure.beam import BeamModel, default_points
 
-__all__ = ["DENSE_LIMIT", "fe_mode_vectors", "modal_analysis"]
+__all__ = ["CUTOFF_RTOL", "DENSE_LIMIT", "fe_mode_vectors", "modal_analysis"]
 
 DENSE_LIMIT = 600
+#: Relative tolerance of the frequency cut-off: a mode with f <= max_frequency_hz · (1 +
+#: CUTOFF_RTOL) is kept. The cut-off is often itself a natural frequency (EN 1990
+#: A2.4.4.2.1(4)P takes n3) computed in an earlier eigen-solve; the same mode found again comes
+#: out a few 1e-10 relative higher or lower, and an exact comparison dropped it on a tie.
+#: 1e-6 is far above that rounding and far below any physical spacing of distinct modes.
+CUTOFF_RTOL = 1e-6
 
 
 def _eig(beam: BeamModel, w2_max: float | None, n_min: int) -> tuple[np.ndarray, np.ndarray]:
@@ -66,7 +72,8 @@ def modal_analysis(
     beam
         The assembled model.
     max_frequency_hz
-        Keep every mode with f <= this [Hz].
+        Keep every mode with f <= this [Hz] (relative tolerance ``CUTOFF_RTOL``, so a mode that
+        defines the cut-off is kept however it rounds).
     n_modes
         Keep at least the first ``n_modes`` modes. If both are given, the larger set is kept.
     points_m
@@ -92,7 +99,11 @@ def modal_analysis(
         raise ValueError(f"max_frequency_hz must be positive, got {max_frequency_hz}")
     if n_modes is not None and n_modes < 0:
         raise ValueError(f"n_modes must be >= 0, got {n_modes}")
-    w2_max = None if max_frequency_hz is None else (2 * math.pi * max_frequency_hz) ** 2
+    w2_max = (
+        None
+        if max_frequency_hz is None
+        else (2 * math.pi * max_frequency_hz * (1 + CUTOFF_RTOL)) ** 2
+    )
     w2, v = _eig(beam, w2_max, int(n_modes or 0))
     if w2.size == 0:
         raise ValueError(
