@@ -35,9 +35,9 @@ from eurocheck.resources import rules_dir
 from eurocheck.response import ENVELOPE_COLUMNS, Response, StaticEffects
 from eurocheck.solvers.moving_force import solve_moving_force
 from eurocheck.solvers.speeds import resonant_speeds, speed_grid
-from eurocheck.structure.beam import BeamModel, Support, build_beam
+from eurocheck.structure.beam import BeamModel, MechanismError, Support, build_beam
 from eurocheck.structure.influence import InfluenceLines, influence_lines
-from eurocheck.structure.modal import modal_analysis
+from eurocheck.structure.modal import mechanism_problem, modal_analysis
 from eurocheck.trains.catalogue import resolve_trains
 from eurocheck.trains.static_models import static_envelope
 from eurocheck.trains.train import Train
@@ -177,9 +177,25 @@ def _run(
 ) -> Run:
     rs = _ruleset(case, path.parent)
 
+    def located(key: str, message: str) -> CaseError:
+        lines = [
+            r["line"]
+            for r in case_input_table(case, data, path.name)
+            if r["line"] and (r["key"] == key or r["key"].startswith((key + ".", key + "[")))
+        ]
+        return CaseError([Problem(str(path), min(lines, default=None), key, message)])
+
     # Modes: the first three give the EN 1990 A2.4.4.2.1(4) cut-off, then all modes up to it.
+    # A mechanism (a free or nearly free support) is refused before any analysis.
     points = deck_points(case)
-    first = modal_analysis(build_bridge(case), n_modes=3, points_m=points)
+    try:
+        beam0 = build_bridge(case)
+    except MechanismError as exc:
+        raise located("bridge.supports", str(exc)) from None
+    problem = mechanism_problem(beam0)
+    if problem:
+        raise located("bridge.supports", problem)
+    first = modal_analysis(beam0, n_modes=3, points_m=points)
     cutoff, cutoff_rule = checks.frequency_cutoff(list(first.frequencies_hz), rs)
     # the mode that may define the cut-off (n3) is kept by its index, not by a frequency
     # comparison across two eigen-solves on different meshes

@@ -36,6 +36,7 @@ __all__ = [
     "ELEMENTS_PER_HALF_WAVE",
     "MIN_ELEMENTS_PER_SPAN",
     "BeamModel",
+    "MechanismError",
     "Support",
     "build_beam",
     "element_mass",
@@ -46,6 +47,10 @@ __all__ = [
 DEFAULT_MAX_ELEMENT_M = 0.5
 MIN_ELEMENTS_PER_SPAN = 10
 ELEMENTS_PER_HALF_WAVE = 8
+
+
+class MechanismError(ValueError):
+    """The supports do not hold the beam (a kinematic mechanism)."""
 
 
 @dataclass(frozen=True)
@@ -302,7 +307,9 @@ def build_beam(
     Raises
     ------
     ValueError
-        For non-positive spans, stiffness or mass, wrong list lengths, or no support at all.
+        For non-positive spans, stiffness or mass, wrong list lengths;
+        :class:`MechanismError` (a ``ValueError``) for no vertical support at all (other
+        mechanisms: :func:`eurocheck.structure.modal.mechanism_problem`).
     """
     spans = np.atleast_1d(np.asarray(spans_m, dtype=float))
     ns = spans.size
@@ -327,7 +334,7 @@ def build_beam(
     if not all(isinstance(s, Support) for s in supports):
         raise ValueError("supports must be Support instances")
     if all(s.vertical == 0 for s in supports):
-        raise ValueError("the beam has no vertical support")
+        raise MechanismError("the beam has no vertical support (a mechanism)")
 
     if element_length_m is not None:
         if not element_length_m > 0:

@@ -17,7 +17,14 @@ import scipy.sparse.linalg as spla
 from eurocheck.response import Modes
 from eurocheck.structure.beam import BeamModel, default_points
 
-__all__ = ["CUTOFF_RTOL", "DENSE_LIMIT", "fe_mode_vectors", "modal_analysis"]
+__all__ = [
+    "CUTOFF_RTOL",
+    "DENSE_LIMIT",
+    "MIN_FUNDAMENTAL_HZ",
+    "fe_mode_vectors",
+    "mechanism_problem",
+    "modal_analysis",
+]
 
 DENSE_LIMIT = 600
 #: Relative tolerance of the frequency cut-off: a mode with f <= max_frequency_hz · (1 +
@@ -26,6 +33,12 @@ DENSE_LIMIT = 600
 #: out a few 1e-10 relative higher or lower, and an exact comparison dropped it on a tie.
 #: 1e-6 is far above that rounding and far below any physical spacing of distinct modes.
 CUTOFF_RTOL = 1e-6
+#: Physical floor of the fundamental frequency of a bridge deck [Hz]. The lower limit of n0 in
+#: EN 1991-2 Figure 6.10 is 23.58 L^-0.592 = 1.55 Hz at its longest span (100 m), and the
+#: upper limit of that figure's range is far higher; a deck below a third of that lower bound
+#: is not a bridge but a mechanism (a free or nearly free support: pinned + 0 N/m gives
+#: 0 Hz, pinned + 1 N/m gives 0.0004 Hz and a deflection of 1e9 m under LM71).
+MIN_FUNDAMENTAL_HZ = 0.5
 
 
 def _eig(beam: BeamModel, w2_max: float | None, n_min: int) -> tuple[np.ndarray, np.ndarray]:
@@ -57,6 +70,25 @@ def _eig(beam: BeamModel, w2_max: float | None, n_min: int) -> tuple[np.ndarray,
     if w2_max is not None:
         keep |= w2 <= w2_max
     return w2[keep], v[:, keep]
+
+
+def mechanism_problem(beam: BeamModel, floor_hz: float = MIN_FUNDAMENTAL_HZ) -> str | None:
+    """Why ``beam`` is a mechanism (its first natural frequency below ``floor_hz``), or None.
+
+    A kinematic mechanism has a zero stiffness eigenvalue (a rigid-body motion); a support with
+    a tiny spring makes it a near-mechanism whose answers are numerically meaningless. Both are
+    caught by the first eigenvalue, which the modal analysis needs anyway.
+    """
+    w2, _ = _eig(beam, None, 1)
+    f1 = math.sqrt(max(float(w2[0]), 0.0)) / (2 * math.pi)
+    if f1 >= floor_hz:
+        return None
+    return (
+        f"the supports leave a mechanism: the first natural frequency is {f1:.3g} Hz, below the "
+        f"physical floor of {floor_hz:g} Hz (EN 1991-2 Figure 6.10: n0 >= 1.55 Hz even at "
+        "100 m); a support line is free or nearly free (vertical or rotational springs too "
+        "soft for the spans they carry)"
+    )
 
 
 def modal_analysis(
