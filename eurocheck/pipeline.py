@@ -33,7 +33,7 @@ from eurocheck.checks import evaluate as checks
 from eurocheck.checks.context import CheckContext, FigureA23Table
 from eurocheck.resources import rules_dir
 from eurocheck.response import ENVELOPE_COLUMNS, Response, StaticEffects
-from eurocheck.solvers.moving_force import solve_moving_force
+from eurocheck.solvers.moving_force import DT_TOLERANCE, solve_moving_force, time_step_limit
 from eurocheck.solvers.speeds import resonant_speeds, speed_grid
 from eurocheck.structure.beam import BeamModel, MechanismError, Support, build_beam
 from eurocheck.structure.influence import InfluenceLines, influence_lines
@@ -230,6 +230,17 @@ def _run(
         )
         raise CaseError([Problem(str(path), line, "analysis.trains", str(exc))]) from None
     speeds, resonances = _speeds(case, rs, trains, modes.frequencies_hz)
+    if case.analysis.time_step is not None:  # a user step may not hide the highest mode kept
+        f_top, dt = float(np.max(modes.frequencies_hz)), case.analysis.time_step
+        dt_max, dt_rule = time_step_limit(beam, f_top, float(speeds.max()))
+        if dt > dt_max * (1 + 1e-9):
+            raise located(
+                "analysis.time_step",
+                f"{dt:g} s under-resolves the {f_top:.4g} Hz highest mode kept (cut-off "
+                f"{modes.cutoff_hz:.4g} Hz) or the axle loads at {speeds.max() * 3.6:.4g} km/h: "
+                f"the step must be <= {dt_max:.4g} s ({dt_rule}), for peak deck accelerations "
+                f"within {DT_TOLERANCE:.0%} of the converged solution",
+            )
 
     zeta, zeta_source = _zeta(case, rs)
     responses = []

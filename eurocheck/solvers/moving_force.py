@@ -16,12 +16,21 @@ Mechanics (no Eurocode clause lives here):
   of the instantaneous loads`` (influence lines), which converges much faster in the number of
   modes. Accelerations are always the modal ones (frequency-limited by mode truncation).
 
-Time step (default): ``dt = min(1 / (steps_per_period · f_max), axle_step_fraction · h / v_max)``,
-i.e. >= 20 steps per period of the highest kept mode (peak sampling error of that mode's
-content <= 1 - cos(π/20) = 1.2 %, of the fundamental far less) and an axle moves at most half an
-element per step, so the force — which varies on the scale of the shortest half wavelength
-(>= 8 elements) — is sampled >= 16 times per half wave. One dt for all speeds. Convergence is
-tested in ``tests/validation/test_mf_convergence.py``.
+Time step (default, and the largest step accepted, :func:`time_step_limit`):
+``dt = min(1 / (steps_per_period · f_max), axle_step_fraction · h / v_max)``, i.e. >= 20 steps
+per period of the highest kept mode (peak sampling error of that mode's content <= 1 - cos(π/20)
+= 1.2 %, of the fundamental far less) and an axle moves at most half an element per step, so the
+force — which varies on the scale of the shortest half wavelength (>= 8 elements) — is sampled
+>= 16 times per half wave. One dt for all speeds. When an end support of the bridge is
+vertically elastic the mode shapes do not vanish where the axles enter and leave, so the modal
+forces jump; the first-order hold then smears each jump over one step and the error converges
+only like dt (not dt²): ``STEPS_PER_PERIOD_ELASTIC_ENDS`` = 100 steps per period are used.
+Tolerance (``DT_TOLERANCE``): every envelope row's peak deck acceleration within 2 % of the
+sweep's peak, converged reference dt/50. Measured (HSLM-A1/A8, 150..400 km/h): rigid ends at
+20 steps ≤ 1.0 % (peak ≤ 0.75 %), at 10 steps up to 2.3 %; elastic ends at 20 steps up to
+5.8 %, at 100 steps ≤ 1.3 % (peak ≤ 0.13 %). A user step above the limit is refused: 0.2 s on
+the 20 m / 5 Hz example computed 0.00046 m/s² instead of 53 m/s². Convergence is tested in
+``tests/validation/test_mf_convergence.py`` and ``tests/validation/test_time_step_limit.py``.
 
 Free vibration: after the last axle leaves, ``free_vibration_periods`` (default 2) periods of the
 fundamental mode are computed. In free vibration every modal amplitude only decays, so the
@@ -73,7 +82,24 @@ from eurocheck.structure.influence import influence_lines
 from eurocheck.structure.modal import _make_modes, fe_mode_vectors
 from eurocheck.trains.train import Train
 
-__all__ = ["FORCE_GRID_M", "solve_moving_force"]
+__all__ = [
+    "DT_TOLERANCE",
+    "FORCE_GRID_M",
+    "STEPS_PER_PERIOD",
+    "STEPS_PER_PERIOD_ELASTIC_ENDS",
+    "solve_moving_force",
+    "time_step_limit",
+]
+
+#: Steps per period of the highest kept mode (module docstring, "Time step").
+STEPS_PER_PERIOD = 20.0
+#: The same when an end support is vertically elastic (the modal forces jump as axles enter).
+STEPS_PER_PERIOD_ELASTIC_ENDS = 100.0
+#: Fraction of the smallest element an axle may travel in one step.
+AXLE_STEP_FRACTION = 0.5
+#: Convergence tolerance the time-step limit keeps: every row's peak deck acceleration within
+#: this fraction of the sweep's peak of a converged (dt → 0) solution.
+DT_TOLERANCE = 0.02
 
 #: Grid step of the modal-force and static tables against the front-axle position [m] (at most;
 #: also <= element length / 16).
@@ -157,6 +183,32 @@ def _check_inputs(beam, modes, trains, speeds, zeta, jobs, history_cases, model,
     return f, np.broadcast_to(z, f.shape).astype(float)
 
 
+def time_step_limit(
+    beam: BeamModel,
+    f_max_hz: float,
+    v_max_ms: float,
+    steps_per_period: float | None = None,
+    axle_step_fraction: float = AXLE_STEP_FRACTION,
+) -> tuple[float, str]:
+    """The largest time step [s] that resolves the highest kept mode and the load sampling.
+
+    ``min(1 / (k · f_max), axle_step_fraction · h_min / v_max)`` with k = ``steps_per_period``,
+    by default ``STEPS_PER_PERIOD`` (20), or ``STEPS_PER_PERIOD_ELASTIC_ENDS`` (100) when a
+    bridge end rests on a vertical spring (module docstring). Returns the step and the rule as
+    text, e.g. ``"min(1/(20 x 45.00 Hz), 0.5 x element 0.5 m / v_max)"``.
+    """
+    if steps_per_period is None:
+        elastic = any(not math.isinf(beam.supports[i].vertical) for i in (0, -1))
+        steps_per_period = STEPS_PER_PERIOD_ELASTIC_ENDS if elastic else STEPS_PER_PERIOD
+    h_min = float(beam.element_lengths_m.min())
+    dt = min(1.0 / (steps_per_period * f_max_hz), axle_step_fraction * h_min / v_max_ms)
+    rule = (
+        f"min(1/({steps_per_period:g} x {f_max_hz:.2f} Hz), "
+        f"{axle_step_fraction:g} x element {h_min:.3g} m / v_max)"
+    )
+    return dt, rule
+
+
 def _run_task(args):
     """Worker entry point (module level so that it pickles)."""
     (g, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, static, backend, dgt) = args
@@ -181,8 +233,8 @@ def solve_moving_force(
     history_cases: str = "governing",
     progress: Callable[[int, int], None] | None = None,
     distribution_length_m: float | None = None,
-    steps_per_period: float = 20.0,
-    axle_step_fraction: float = 0.5,
+    steps_per_period: float | None = None,
+    axle_step_fraction: float = AXLE_STEP_FRACTION,
     free_vibration_periods: float = 2.0,
     backend: str = "auto",
 ) -> Response:
@@ -205,7 +257,8 @@ def solve_moving_force(
         Output points [m]; default a grid with spacing <= min(span/20, 0.5 m) on every span,
         supports included.
     dt_s
-        Time step [s]; default from the rule in the module docstring.
+        Time step [s]; default (and at most) :func:`time_step_limit`, the rule in the module
+        docstring. A larger step under-resolves the highest mode or the load and is refused.
     static_correction
         Mode-acceleration (static) correction of deflection, moment, shear and rotation.
     load_distribution
@@ -223,7 +276,8 @@ def solve_moving_force(
     distribution_length_m
         Length over which each axle is spread when ``load_distribution`` [m].
     steps_per_period, axle_step_fraction, free_vibration_periods
-        The time-step and duration rules (module docstring).
+        The time-step and duration rules (module docstring); ``steps_per_period`` None = 20,
+        or 100 with a vertically elastic end support.
     backend
         "auto" (numba if installed), "numba" or "numpy".
 
@@ -275,11 +329,20 @@ def solve_moving_force(
     mats = (Aw, Am, Av, Ar)
 
     # Time step and recurrences (one dt for all speeds).
+    dt_max, dt_rule = time_step_limit(
+        beam, float(freqs.max()), float(speeds.max()), steps_per_period, axle_step_fraction
+    )
     if dt_s is None:
-        dt = min(1.0 / (steps_per_period * freqs.max()), axle_step_fraction * h_min / speeds.max())
+        dt = dt_max
     else:
         if not dt_s > 0:
             raise ValueError(f"dt_s must be positive, got {dt_s}")
+        if dt_s > dt_max * (1 + 1e-9):
+            raise ValueError(
+                f"time step {dt_s:.4g} s under-resolves the {freqs.max():.4g} Hz highest mode kept "
+                f"(or the load at {speeds.max() * 3.6:.4g} km/h): the step must be <= "
+                f"{dt_max:.4g} s ({dt_rule})"
+            )
         dt = float(dt_s)
     phi, b0, b1 = kern.recurrence(omega, zeta_m, dt)
     t_free = free_vibration_periods / freqs.min()
@@ -475,10 +538,7 @@ def solve_moving_force(
         "frequency_limit": f"mode truncation at {modes.cutoff_hz:.1f} Hz",
         "time_step_s": dt,
         "time_step_rule": (
-            f"given: {dt:.3g} s"
-            if dt_s is not None
-            else f"min(1/({steps_per_period:g} x {freqs.max():.2f} Hz), "
-            f"{axle_step_fraction:g} x element {h_min:.3g} m / v_max) = {dt:.4g} s, all speeds"
+            f"given: {dt:.3g} s" if dt_s is not None else f"{dt_rule} = {dt:.4g} s, all speeds"
         ),
         "time_steps_per_passage": [int(n_steps_all.min()), int(n_steps_all.max())],
         "free_vibration_s": t_free,
