@@ -114,6 +114,7 @@ def build_bridge(case: Case, max_frequency_hz: float | None = None) -> BeamModel
         supports_of(case),
         element_length_m=b.element_length,
         max_frequency_hz=max_frequency_hz,
+        continuous=b.is_continuous,
     )
 
 
@@ -187,7 +188,7 @@ def _run(
 
     # Modes: the first three give the EN 1990 A2.4.4.2.1(4) cut-off, then all modes up to it.
     # A mechanism (a free or nearly free support) is refused before any analysis.
-    points = deck_points(case)
+    points, b = deck_points(case), case.bridge
     try:
         beam0 = build_bridge(case)
     except MechanismError as exc:
@@ -197,6 +198,15 @@ def _run(
         raise located("bridge.supports", problem)
     first = modal_analysis(beam0, n_modes=3, points_m=points)
     cutoff, cutoff_rule = checks.frequency_cutoff(list(first.frequencies_hz), rs)
+    if not beam0.continuous:  # simply supported spans: each one's n3 counts (the largest)
+        sup, ei, mass = supports_of(case), b.per_span("bending_stiffness"), b.per_span("mass")
+        for i, span in enumerate(b.spans):
+            try:
+                one = build_beam([span], ei[i], mass[i], sup[i : i + 2], b.element_length)
+            except MechanismError:  # a span held only by its neighbours (a Gerber beam)
+                continue
+            f = modal_analysis(one, n_modes=3).frequencies_hz
+            cutoff, cutoff_rule = max((cutoff, cutoff_rule), checks.frequency_cutoff(f, rs))
     # the mode that may define the cut-off (n3) is kept by its index, not by a frequency
     # comparison across two eigen-solves on different meshes
     n_keep = max(
@@ -534,6 +544,7 @@ def _results(
                 "spans_m": list(b.spans),
                 "n0_hz": context.n0_hz,
                 "continuous": b.is_continuous,
+                "model": beam.description,
             },
             "modes": modes,
             "analysis": analysis,

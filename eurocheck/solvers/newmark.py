@@ -89,7 +89,7 @@ def newmark_moving_force(
     gam, bet = 0.5, 0.25
     keff = (K + (gam / (bet * dt_s)) * C + (1.0 / (bet * dt_s**2)) * M).tocsc()
     lu = spla.splu(keff)
-    nfull = 2 * beam.n_nodes
+    nfull = beam.n_full_dofs
     free = beam.free_dofs
     Nw = beam.interpolation_matrix(np.asarray(points_m, dtype=float))[:, :]
 

@@ -5,6 +5,14 @@ Degrees of freedom per node: vertical displacement ``w`` (upward positive) [m] a
 ``theta = dw/dx`` (counter-clockwise positive) [rad]. Global DOF ``2 i`` is ``w`` of node ``i``,
 ``2 i + 1`` its rotation.
 
+Hinges (``continuous=False``: a series of simply supported spans): at every intermediate
+support the span on the left ends on a rotation DOF of its own, numbered after all node DOFs
+(``2 n_nodes + j`` for the j-th hinge), while the span on the right starts on the node's
+rotation ``2 i + 1``; the two spans share only the vertical DOF. No moment is transmitted, so
+each span on rigid supports behaves as an independent simply supported span (its modes,
+moments and influence lines are those of the single span). A rotational spring or fixity of
+such a support acts on both span ends.
+
 Element size rule (``build_beam``)
 ----------------------------------
 The element length is the smallest of
@@ -110,9 +118,10 @@ class BeamModel:
         Global DOF indices kept after removing rigid constraints.
     K, M
         Stiffness and consistent mass matrices on the free DOFs (``scipy.sparse`` CSC,
-        symmetric, banded with half-bandwidth 3). Elastic supports are included in ``K``.
+        symmetric, banded with half-bandwidth 3 unless there are hinges). Elastic supports are
+        included in ``K``.
     K_full, M_full
-        The same before constraints (all ``2 n_nodes`` DOFs), springs included.
+        The same before constraints (all ``n_full_dofs`` DOFs), springs included.
     """
 
     x_m: np.ndarray
@@ -126,6 +135,32 @@ class BeamModel:
     M: sp.csc_matrix
     K_full: sp.csc_matrix = field(repr=False)
     M_full: sp.csc_matrix = field(repr=False)
+    #: Global DOFs (w1, th1, w2, th2) of every element (n_elements × 4); None = the standard
+    #: numbering ``2 e .. 2 e + 3`` (a continuous beam).
+    element_dof_table: np.ndarray | None = field(default=None, repr=False)
+    #: Node index of each hinge (rotational release between spans), in order.
+    hinge_nodes: tuple[int, ...] = ()
+
+    @property
+    def n_full_dofs(self) -> int:
+        """Number of DOFs before constraints: 2 per node plus one per hinge."""
+        return 2 * self.n_nodes + len(self.hinge_nodes)
+
+    @property
+    def continuous(self) -> bool:
+        """True without hinges (moments carried over the intermediate supports)."""
+        return not self.hinge_nodes
+
+    @property
+    def description(self) -> str:
+        """How the deck is modelled, for the report (e.g. "2 simply supported spans (hinge at
+        each pier)")."""
+        n = self.span_bounds_m.size - 1
+        if n == 1:
+            return "single span"
+        if self.hinge_nodes:
+            return f"{n} simply supported spans (hinge at each pier)"
+        return f"continuous beam over {n} spans"
 
     @property
     def length_m(self) -> float:
@@ -182,22 +217,24 @@ class BeamModel:
     def element_dofs(self, e: np.ndarray) -> np.ndarray:
         """Global DOFs (w1, th1, w2, th2) of elements ``e``, shape (len(e), 4)."""
         e = np.asarray(e)
+        if self.element_dof_table is not None:
+            return self.element_dof_table[e]
         return np.stack([2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3], axis=-1)
 
     def interpolation_matrix(self, x_m: np.ndarray, derivative: int = 0, side: str = "right"):
-        """Sparse matrix ``N`` (len(x) × 2 n_nodes) with ``N @ u_full`` = the Hermite-interpolated
+        """Sparse matrix ``N`` (len(x) × n_full_dofs) with ``N @ u_full`` = the Hermite-interpolated
         field (or its ``derivative``-th x-derivative, 0..3) at ``x_m``."""
         e, s = self.locate(x_m, side)
         h = self.element_lengths_m[e]
         vals = hermite(s, h, derivative)
         rows = np.repeat(np.arange(e.size), 4)
         cols = self.element_dofs(e).ravel()
-        return sp.csr_matrix((vals.ravel(), (rows, cols)), shape=(e.size, 2 * self.n_nodes))
+        return sp.csr_matrix((vals.ravel(), (rows, cols)), shape=(e.size, self.n_full_dofs))
 
     def expand(self, u_free: np.ndarray) -> np.ndarray:
         """Full DOF vector(s) from free-DOF vector(s) (first axis), constrained DOFs zero."""
         u_free = np.asarray(u_free)
-        out = np.zeros((2 * self.n_nodes, *u_free.shape[1:]), dtype=u_free.dtype)
+        out = np.zeros((self.n_full_dofs, *u_free.shape[1:]), dtype=u_free.dtype)
         out[self.free_dofs] = u_free
         return out
 
@@ -282,6 +319,7 @@ def build_beam(
     supports: Sequence[Support],
     element_length_m: float | None = None,
     max_frequency_hz: float | None = None,
+    continuous: bool = True,
 ) -> BeamModel:
     """Assemble a multi-span Euler–Bernoulli beam.
 
@@ -299,6 +337,9 @@ def build_beam(
         Target element length [m]; overrides the automatic rule (see the module docstring).
     max_frequency_hz
         Highest frequency to be represented accurately [Hz] (sets the automatic element length).
+    continuous
+        False: a hinge (rotational release) at every intermediate support, i.e. a series of
+        simply supported spans (module docstring).
 
     Returns
     -------
@@ -369,7 +410,12 @@ def build_beam(
     m_e = np.concatenate(m_list)
     ne = h.size
     nn = ne + 1
-    ndof = 2 * nn
+    support_nodes = np.searchsorted(x_nodes, bounds)
+    hinge_nodes = () if continuous else tuple(int(n) for n in support_nodes[1:-1])
+    ndof = 2 * nn + len(hinge_nodes)
+    dofs = np.stack([2 * np.arange(ne) + k for k in range(4)], -1)
+    for j, node in enumerate(hinge_nodes):
+        dofs[node - 1, 3] = 2 * nn + j  # the left span's end rotation
 
     # Vectorised assembly of all element matrices.
     one = np.ones(ne)
@@ -386,17 +432,18 @@ def build_beam(
     me[:, 2] = np.stack([54 * one, 13 * h, 156 * one, -22 * h], -1)
     me[:, 3] = np.stack([-13 * h, -3 * h * h, -22 * h, 4 * h * h], -1)
     me *= (m_e * h / 420.0)[:, None, None]
-    dofs = np.stack([2 * np.arange(ne) + k for k in range(4)], -1)
     rows = np.repeat(dofs, 4, axis=1).ravel()
     cols = np.tile(dofs, (1, 4)).ravel()
     K = sp.coo_matrix((ke.ravel(), (rows, cols)), shape=(ndof, ndof)).tocsc()
     M = sp.coo_matrix((me.ravel(), (rows, cols)), shape=(ndof, ndof)).tocsc()
 
-    support_nodes = np.searchsorted(x_nodes, bounds)
     spring = np.zeros(ndof)
     fixed = []
     for node, s in zip(support_nodes, supports, strict=True):
-        for dof, k in ((2 * node, s.vertical), (2 * node + 1, s.rotational)):
+        rot = [2 * node + 1]
+        if node in hinge_nodes:
+            rot.append(2 * nn + hinge_nodes.index(node))
+        for dof, k in ((2 * node, s.vertical), *((r, s.rotational) for r in rot)):
             if math.isinf(k):
                 fixed.append(dof)
             elif k > 0:
@@ -417,6 +464,8 @@ def build_beam(
         M=Mf,
         K_full=K,
         M_full=M,
+        element_dof_table=None if continuous else dofs,
+        hinge_nodes=hinge_nodes,
     )
 
 

@@ -91,7 +91,7 @@ def influence_lines(
     load_x = np.atleast_1d(np.asarray(load_x_m, dtype=float))
     pts = np.atleast_1d(np.asarray(points_m, dtype=float))
     n_load, n_pts = load_x.size, pts.size
-    nn2 = 2 * beam.n_nodes
+    nn2 = beam.n_full_dofs
     solve = _factorise(beam)
 
     # Point data (both sides of each point).
@@ -143,7 +143,7 @@ def influence_lines(
             out[km][lo : lo + nl] = (F[:, 0, :] * s - F[:, 1, :] - arm).T
             out[kv][lo : lo + nl] = (F[:, 0, :] - past).T
         rot[lo : lo + nl, 0] = u[1]
-        rot[lo : lo + nl, 1] = u[nn2 - 1]
+        rot[lo : lo + nl, 1] = u[2 * beam.n_nodes - 1]
     return InfluenceLines(
         load_x_m=load_x,
         points_m=pts,
@@ -162,6 +162,8 @@ def _factorise(beam: BeamModel):
     n = K.shape[0]
     coo = K.tocoo()
     bw = int(np.max(np.abs(coo.row - coo.col))) if coo.nnz else 0
+    if bw > 3:  # hinge DOFs numbered after the nodes: not banded, sparse LU instead
+        return spla.splu(beam.K.tocsc()).solve
     ab = np.zeros((bw + 1, n))
     upper = coo.col >= coo.row
     ab[bw + coo.row[upper] - coo.col[upper], coo.col[upper]] = coo.data[upper]

@@ -178,7 +178,7 @@ def _make_modes(
 
 
 def fe_mode_vectors(beam: BeamModel, modes: Modes) -> np.ndarray:
-    """Mass-normalised full-DOF vectors (2 n_nodes × n_modes) of ``modes`` on ``beam``.
+    """Mass-normalised full-DOF vectors (n_full_dofs × n_modes) of ``modes`` on ``beam``.
 
     Uses the vectors attached by :func:`modal_analysis`; for a :class:`Modes` built otherwise
     (or for another beam) the eigenproblem is solved again and each mode is matched by frequency.
@@ -190,7 +190,7 @@ def fe_mode_vectors(beam: BeamModel, modes: Modes) -> np.ndarray:
     """
     vec = getattr(modes, "_fe_vectors", None)
     same_beam = getattr(modes, "_fe_beam_id", None) == id(beam)
-    if same_beam and vec is not None and vec.shape == (2 * beam.n_nodes, len(modes.frequencies_hz)):
+    if same_beam and vec is not None and vec.shape == (beam.n_full_dofs, len(modes.frequencies_hz)):
         return vec
     f = np.asarray(modes.frequencies_hz, dtype=float)
     if f.size == 0:
