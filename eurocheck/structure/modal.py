@@ -41,10 +41,18 @@ CUTOFF_RTOL = 1e-6
 MIN_FUNDAMENTAL_HZ = 0.5
 
 
-def _eig(beam: BeamModel, w2_max: float | None, n_min: int) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenpairs with ω² <= w2_max, at least ``n_min`` of them (ascending, M-orthonormal)."""
+def _eig(
+    beam: BeamModel, w2_max: float | None, n_min: int, rtol: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenpairs with ω² <= w2_max, at least ``n_min`` of them (ascending, M-orthonormal).
+
+    ``rtol``: modes with ω <= ω_max (1 + rtol) are kept too (ties with the cut-off). The
+    eigen-solve itself is bounded by ``w2_max`` as given and redone with the tolerance only when
+    the next mode lies inside it, so that results away from a tie do not change at all.
+    """
     n = beam.n_dofs
     n_min = min(n_min, n)
+    w2_tol = None if w2_max is None else w2_max * (1 + rtol) ** 2
     if n <= DENSE_LIMIT:
         K = beam.K.toarray()
         M = beam.M.toarray()
@@ -52,6 +60,11 @@ def _eig(beam: BeamModel, w2_max: float | None, n_min: int) -> tuple[np.ndarray,
             w2, v = sla.eigh(K, M, subset_by_index=(0, n_min - 1))
         else:
             w2, v = sla.eigh(K, M, subset_by_value=(-np.inf, w2_max))
+            if rtol > 0 and w2.size < n:
+                i = w2.size
+                nxt = sla.eigh(K, M, eigvals_only=True, subset_by_index=(i, i))[0]
+                if nxt <= w2_tol:
+                    w2, v = sla.eigh(K, M, subset_by_value=(-np.inf, w2_tol))
             if w2.size < n_min:
                 w2, v = sla.eigh(K, M, subset_by_index=(0, n_min - 1))
         return w2, v
@@ -62,13 +75,13 @@ def _eig(beam: BeamModel, w2_max: float | None, n_min: int) -> tuple[np.ndarray,
         w2, v = spla.eigsh(beam.K, k=k, M=beam.M, sigma=sigma, which="LM")
         order = np.argsort(w2)
         w2, v = w2[order], v[:, order]
-        enough = w2.size >= n_min and (w2_max is None or w2[-1] > w2_max)
+        enough = w2.size >= n_min and (w2_max is None or w2[-1] > w2_tol)
         if enough or k >= n - 1:
             break
         k = 2 * k
     keep = np.arange(w2.size) < max(n_min, 0)
     if w2_max is not None:
-        keep |= w2 <= w2_max
+        keep |= w2 <= w2_tol
     return w2[keep], v[:, keep]
 
 
@@ -131,12 +144,8 @@ def modal_analysis(
         raise ValueError(f"max_frequency_hz must be positive, got {max_frequency_hz}")
     if n_modes is not None and n_modes < 0:
         raise ValueError(f"n_modes must be >= 0, got {n_modes}")
-    w2_max = (
-        None
-        if max_frequency_hz is None
-        else (2 * math.pi * max_frequency_hz * (1 + CUTOFF_RTOL)) ** 2
-    )
-    w2, v = _eig(beam, w2_max, int(n_modes or 0))
+    w2_max = None if max_frequency_hz is None else (2 * math.pi * max_frequency_hz) ** 2
+    w2, v = _eig(beam, w2_max, int(n_modes or 0), CUTOFF_RTOL)
     if w2.size == 0:
         raise ValueError(
             f"no natural frequency at or below {max_frequency_hz} Hz; the fundamental is "
