@@ -35,6 +35,8 @@ from eurocheck.resources import rules_dir
 from eurocheck.response import ENVELOPE_COLUMNS, Response, StaticEffects
 from eurocheck.solvers.moving_force import DT_TOLERANCE, solve_moving_force, time_step_limit
 from eurocheck.solvers.speeds import resonant_speeds, speed_grid
+from eurocheck.structure.beam import USER_ELEMENTS_PER_HALF_WAVE as USER_EL_PER_HW
+from eurocheck.structure.beam import USER_POINTS_PER_HALF_WAVE as USER_PTS_PER_HW
 from eurocheck.structure.beam import BeamModel, MechanismError, Support, build_beam
 from eurocheck.structure.influence import InfluenceLines, influence_lines
 from eurocheck.structure.modal import mechanism_problem, modal_analysis
@@ -226,6 +228,20 @@ def _run(
     modes = modal_analysis(beam, max_frequency_hz=cutoff, n_modes=n_keep, points_m=points)
     modes.cutoff_rule = cutoff_rule
     n0 = float(modes.frequencies_hz[0])
+    # a user mesh or point spacing may not under-resolve the highest frequency analysed
+    f_hi = max(cutoff, float(np.max(modes.frequencies_hz)))
+    hw = beam.half_wavelength_m(f_hi)
+    for key, value, actual, per in (
+        ("bridge.element_length", b.element_length, beam.max_element_length_m, USER_EL_PER_HW),
+        ("analysis.deck_point_spacing", case.analysis.deck_point_spacing, None, USER_PTS_PER_HW),
+    ):
+        if value is not None and (actual or value) > hw / per * (1 + 1e-9):
+            raise located(
+                key,
+                f"{value:g} m under-resolves the {f_hi:.4g} Hz highest frequency analysed: it "
+                f"must be <= {hw / per:.3g} m ({per} per half wavelength of bending waves at "
+                f"that frequency, {hw:.3g} m)",
+            )
 
     try:
         trains = _trains(case, rs, path.parent)

@@ -43,6 +43,8 @@ __all__ = [
     "DEFAULT_MAX_ELEMENT_M",
     "ELEMENTS_PER_HALF_WAVE",
     "MIN_ELEMENTS_PER_SPAN",
+    "USER_ELEMENTS_PER_HALF_WAVE",
+    "USER_POINTS_PER_HALF_WAVE",
     "BeamModel",
     "MechanismError",
     "Support",
@@ -55,6 +57,14 @@ __all__ = [
 DEFAULT_MAX_ELEMENT_M = 0.5
 MIN_ELEMENTS_PER_SPAN = 10
 ELEMENTS_PER_HALF_WAVE = 8
+#: Fewest elements per half wavelength at the cut-off a user ``element_length`` may give: with
+#: 4 the highest mode's frequency is within 0.03 % (measured 0.019–0.024 % for pinned, fixed
+#: and sprung spans; 2 per half wave give 0.4 %, 1 per half wave 11 %).
+USER_ELEMENTS_PER_HALF_WAVE = 4
+#: Fewest output points per half wavelength of the highest mode a user deck-point spacing may
+#: give (the default L/20 gives >= 6.7 on a single span; the peak deck acceleration then is
+#: within 0.05 % of a 0.02 m spacing, every row within 0.5 %).
+USER_POINTS_PER_HALF_WAVE = 6
 
 
 class MechanismError(ValueError):
@@ -187,6 +197,13 @@ class BeamModel:
     @property
     def max_element_length_m(self) -> float:
         return float(self.element_lengths_m.max())
+
+    def half_wavelength_m(self, freq_hz: float) -> float:
+        """Shortest half wavelength of free bending waves at ``freq_hz`` over the beam [m]."""
+        return min(
+            _half_wavelength(freq_hz, e, m)
+            for e, m in set(zip(self.ei_nm2.tolist(), self.mass_kg_m.tolist(), strict=True))
+        )
 
     def locate(self, x_m: np.ndarray, side: str = "right") -> tuple[np.ndarray, np.ndarray]:
         """Element index and local coordinate of positions ``x_m``.
