@@ -206,12 +206,33 @@ def fe_mode_vectors(beam: BeamModel, modes: Modes) -> np.ndarray:
         raise ValueError("no modes given")
     w2, v = _eig(beam, (2 * math.pi * f.max() * 1.01) ** 2, f.size)
     fb = np.sqrt(np.maximum(w2, 0)) / (2 * math.pi)
-    idx = np.array([int(np.argmin(np.abs(fb - fi))) for fi in f])
-    if np.any(np.abs(fb[idx] - f) > 1e-3 * f) or len(set(idx.tolist())) != idx.size:
+    # nearest unused natural frequency for each mode given (repeated frequencies — e.g. equal
+    # simply supported spans — must map to distinct modes)
+    idx = np.empty(f.size, dtype=int)
+    used: set[int] = set()
+    for j in np.argsort(f, kind="stable"):
+        free = [i for i in np.argsort(np.abs(fb - f[j]), kind="stable") if i not in used]
+        if not free:
+            raise ValueError("the modes given are not the natural modes of this beam model")
+        idx[j] = free[0]
+        used.add(int(free[0]))
+    if np.any(np.abs(fb[idx] - f) > 1e-3 * f):
         raise ValueError("the modes given are not the natural modes of this beam model")
     full = beam.expand(v[:, idx])
     shapes = np.asarray(beam.interpolation_matrix(np.asarray(modes.x_m)) @ full)
-    # Align the signs with the shapes given.
-    s = np.sign(np.sum(shapes * np.asarray(modes.shapes), axis=0))
-    s[s == 0] = 1.0
-    return full * s
+    given = np.asarray(modes.shapes)
+    # Align with the shapes given: the sign of each mode, and within a group of repeated
+    # frequencies the rotation of the basis that best matches them (orthogonal Procrustes;
+    # for a single mode this is the sign).
+    order = np.argsort(fb[idx], kind="stable")
+    groups, start = [], 0
+    for k in range(1, order.size + 1):
+        if k == order.size or fb[idx[order[k]]] > fb[idx[order[k - 1]]] * (1 + 1e-6):
+            groups.append(order[start:k])
+            start = k
+    out = full.copy()
+    for g in groups:
+        u, _, vt = np.linalg.svd(shapes[:, g].T @ given[:, g])
+        q = u @ vt
+        out[:, g] = full[:, g] @ q
+    return out
