@@ -33,11 +33,13 @@ from eurocheck.checks.context import CheckContext, FigureA23Table
 from eurocheck.outdir import check_output_folder, commit_output_folder, staging_folder
 from eurocheck.resources import rules_dir
 from eurocheck.response import ENVELOPE_COLUMNS, Response, StaticEffects
-from eurocheck.solvers.moving_force import solve_moving_force
+from eurocheck.solvers.moving_force import DT_TOLERANCE, solve_moving_force, time_step_limit
 from eurocheck.solvers.speeds import resonant_speeds, speed_grid
-from eurocheck.structure.beam import BeamModel, Support, build_beam
+from eurocheck.structure.beam import USER_ELEMENTS_PER_HALF_WAVE as USER_EL_PER_HW
+from eurocheck.structure.beam import USER_POINTS_PER_HALF_WAVE as USER_PTS_PER_HW
+from eurocheck.structure.beam import BeamModel, MechanismError, Support, build_beam
 from eurocheck.structure.influence import InfluenceLines, influence_lines
-from eurocheck.structure.modal import modal_analysis
+from eurocheck.structure.modal import mechanism_problem, modal_analysis
 from eurocheck.trains.catalogue import resolve_trains
 from eurocheck.trains.static_models import static_envelope
 from eurocheck.trains.train import Train
@@ -114,6 +116,7 @@ def build_bridge(case: Case, max_frequency_hz: float | None = None) -> BeamModel
         supports_of(case),
         element_length_m=b.element_length,
         max_frequency_hz=max_frequency_hz,
+        continuous=b.is_continuous,
     )
 
 
@@ -191,10 +194,40 @@ def _run(
         )
         raise CaseError([Problem(str(path), line, "analysis.trains", str(exc))]) from None
 
+    def located(key: str, message: str) -> CaseError:
+        lines = [
+            r["line"]
+            for r in case_input_table(case, data, path.name)
+            if r["line"] and (r["key"] == key or r["key"].startswith((key + ".", key + "[")))
+        ]
+        return CaseError([Problem(str(path), min(lines, default=None), key, message)])
+
     # Modes: the first three give the EN 1990 A2.4.4.2.1(4) cut-off, then all modes up to it.
-    points = deck_points(case)
-    first = modal_analysis(build_bridge(case), n_modes=3, points_m=points)
+    # A mechanism (a free or nearly free support) is refused before any analysis.
+    points, b = deck_points(case), case.bridge
+    try:
+        beam0 = build_bridge(case)
+    except MechanismError as exc:
+        raise located("bridge.supports", str(exc)) from None
+    problem = mechanism_problem(beam0)
+    if problem:
+        raise located("bridge.supports", problem)
+    first = modal_analysis(beam0, n_modes=3, points_m=points)
     cutoff, cutoff_rule = checks.frequency_cutoff(list(first.frequencies_hz), rs)
+    if not beam0.continuous:  # simply supported spans: each one's n3 counts (the largest)
+        sup, ei, mass = supports_of(case), b.per_span("bending_stiffness"), b.per_span("mass")
+        for i, span in enumerate(b.spans):
+            try:
+                one = build_beam([span], ei[i], mass[i], sup[i : i + 2], b.element_length)
+            except MechanismError:  # a span held only by its neighbours (a Gerber beam)
+                continue
+            f = modal_analysis(one, n_modes=3).frequencies_hz
+            cutoff, cutoff_rule = max((cutoff, cutoff_rule), checks.frequency_cutoff(f, rs))
+    # the mode that may define the cut-off (n3) is kept by its index, not by a frequency
+    # comparison across two eigen-solves on different meshes
+    n_keep = max(
+        case.analysis.modes.count or 0, int(rs.param("en1990-a2.frequency-cutoff", "mode_index"))
+    )
     if case.analysis.modes.max_frequency is not None:
         user = case.analysis.modes.max_frequency
         if user < cutoff:
@@ -204,14 +237,38 @@ def _run(
             )
         cutoff_rule = f"user: {user:g} Hz (EN cut-off {cutoff_rule})"
         cutoff = user
+        n_keep = case.analysis.modes.count
     beam = build_bridge(case, max_frequency_hz=cutoff)
-    modes = modal_analysis(
-        beam, max_frequency_hz=cutoff, n_modes=case.analysis.modes.count, points_m=points
-    )
+    modes = modal_analysis(beam, max_frequency_hz=cutoff, n_modes=n_keep, points_m=points)
     modes.cutoff_rule = cutoff_rule
     n0 = float(modes.frequencies_hz[0])
+    # a user mesh or point spacing may not under-resolve the highest frequency analysed
+    f_hi = max(cutoff, float(np.max(modes.frequencies_hz)))
+    hw = beam.half_wavelength_m(f_hi)
+    for key, value, actual, per in (
+        ("bridge.element_length", b.element_length, beam.max_element_length_m, USER_EL_PER_HW),
+        ("analysis.deck_point_spacing", case.analysis.deck_point_spacing, None, USER_PTS_PER_HW),
+    ):
+        if value is not None and (actual or value) > hw / per * (1 + 1e-9):
+            raise located(
+                key,
+                f"{value:g} m under-resolves the {f_hi:.4g} Hz highest frequency analysed: it "
+                f"must be <= {hw / per:.3g} m ({per} per half wavelength of bending waves at "
+                f"that frequency, {hw:.3g} m)",
+            )
 
     speeds, resonances = _speeds(case, rs, trains, modes.frequencies_hz)
+    if case.analysis.time_step is not None:  # a user step may not hide the highest mode kept
+        f_top, dt = float(np.max(modes.frequencies_hz)), case.analysis.time_step
+        dt_max, dt_rule = time_step_limit(beam, f_top, float(speeds.max()))
+        if dt > dt_max * (1 + 1e-9):
+            raise located(
+                "analysis.time_step",
+                f"{dt:g} s under-resolves the {f_top:.4g} Hz highest mode kept (cut-off "
+                f"{modes.cutoff_hz:.4g} Hz) or the axle loads at {speeds.max() * 3.6:.4g} km/h: "
+                f"the step must be <= {dt_max:.4g} s ({dt_rule}), for peak deck accelerations "
+                f"within {DT_TOLERANCE:.0%} of the converged solution",
+            )
 
     zeta, zeta_source = _zeta(case, rs)
     responses = []
@@ -505,6 +562,7 @@ def _results(
                 "spans_m": list(b.spans),
                 "n0_hz": context.n0_hz,
                 "continuous": b.is_continuous,
+                "model": beam.description,
             },
             "modes": modes,
             "analysis": analysis,

@@ -17,15 +17,42 @@ import scipy.sparse.linalg as spla
 from eurocheck.response import Modes
 from eurocheck.structure.beam import BeamModel, default_points
 
-__all__ = ["DENSE_LIMIT", "fe_mode_vectors", "modal_analysis"]
+__all__ = [
+    "CUTOFF_RTOL",
+    "DENSE_LIMIT",
+    "MIN_FUNDAMENTAL_HZ",
+    "fe_mode_vectors",
+    "mechanism_problem",
+    "modal_analysis",
+]
 
 DENSE_LIMIT = 600
+#: Relative tolerance of the frequency cut-off: a mode with f <= max_frequency_hz · (1 +
+#: CUTOFF_RTOL) is kept. The cut-off is often itself a natural frequency (EN 1990
+#: A2.4.4.2.1(4)P takes n3) computed in an earlier eigen-solve; the same mode found again comes
+#: out a few 1e-10 relative higher or lower, and an exact comparison dropped it on a tie.
+#: 1e-6 is far above that rounding and far below any physical spacing of distinct modes.
+CUTOFF_RTOL = 1e-6
+#: Physical floor of the fundamental frequency of a bridge deck [Hz]. The lower limit of n0 in
+#: EN 1991-2 Figure 6.10 is 23.58 L^-0.592 = 1.55 Hz at its longest span (100 m), and the
+#: upper limit of that figure's range is far higher; a deck below a third of that lower bound
+#: is not a bridge but a mechanism (a free or nearly free support: pinned + 0 N/m gives
+#: 0 Hz, pinned + 1 N/m gives 0.0004 Hz and a deflection of 1e9 m under LM71).
+MIN_FUNDAMENTAL_HZ = 0.5
 
 
-def _eig(beam: BeamModel, w2_max: float | None, n_min: int) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenpairs with ω² <= w2_max, at least ``n_min`` of them (ascending, M-orthonormal)."""
+def _eig(
+    beam: BeamModel, w2_max: float | None, n_min: int, rtol: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenpairs with ω² <= w2_max, at least ``n_min`` of them (ascending, M-orthonormal).
+
+    ``rtol``: modes with ω <= ω_max (1 + rtol) are kept too (ties with the cut-off). The
+    eigen-solve itself is bounded by ``w2_max`` as given and redone with the tolerance only when
+    the next mode lies inside it, so that results away from a tie do not change at all.
+    """
     n = beam.n_dofs
     n_min = min(n_min, n)
+    w2_tol = None if w2_max is None else w2_max * (1 + rtol) ** 2
     if n <= DENSE_LIMIT:
         K = beam.K.toarray()
         M = beam.M.toarray()
@@ -33,6 +60,11 @@ def _eig(beam: BeamModel, w2_max: float | None, n_min: int) -> tuple[np.ndarray,
             w2, v = sla.eigh(K, M, subset_by_index=(0, n_min - 1))
         else:
             w2, v = sla.eigh(K, M, subset_by_value=(-np.inf, w2_max))
+            if rtol > 0 and w2.size < n:
+                i = w2.size
+                nxt = sla.eigh(K, M, eigvals_only=True, subset_by_index=(i, i))[0]
+                if nxt <= w2_tol:
+                    w2, v = sla.eigh(K, M, subset_by_value=(-np.inf, w2_tol))
             if w2.size < n_min:
                 w2, v = sla.eigh(K, M, subset_by_index=(0, n_min - 1))
         return w2, v
@@ -43,14 +75,33 @@ def _eig(beam: BeamModel, w2_max: float | None, n_min: int) -> tuple[np.ndarray,
         w2, v = spla.eigsh(beam.K, k=k, M=beam.M, sigma=sigma, which="LM")
         order = np.argsort(w2)
         w2, v = w2[order], v[:, order]
-        enough = w2.size >= n_min and (w2_max is None or w2[-1] > w2_max)
+        enough = w2.size >= n_min and (w2_max is None or w2[-1] > w2_tol)
         if enough or k >= n - 1:
             break
         k = 2 * k
     keep = np.arange(w2.size) < max(n_min, 0)
     if w2_max is not None:
-        keep |= w2 <= w2_max
+        keep |= w2 <= w2_tol
     return w2[keep], v[:, keep]
+
+
+def mechanism_problem(beam: BeamModel, floor_hz: float = MIN_FUNDAMENTAL_HZ) -> str | None:
+    """Why ``beam`` is a mechanism (its first natural frequency below ``floor_hz``), or None.
+
+    A kinematic mechanism has a zero stiffness eigenvalue (a rigid-body motion); a support with
+    a tiny spring makes it a near-mechanism whose answers are numerically meaningless. Both are
+    caught by the first eigenvalue, which the modal analysis needs anyway.
+    """
+    w2, _ = _eig(beam, None, 1)
+    f1 = math.sqrt(max(float(w2[0]), 0.0)) / (2 * math.pi)
+    if f1 >= floor_hz:
+        return None
+    return (
+        f"the supports leave a mechanism: the first natural frequency is {f1:.3g} Hz, below the "
+        f"physical floor of {floor_hz:g} Hz (EN 1991-2 Figure 6.10: n0 >= 1.55 Hz even at "
+        "100 m); a support line is free or nearly free (vertical or rotational springs too "
+        "soft for the spans they carry)"
+    )
 
 
 def modal_analysis(
@@ -66,7 +117,8 @@ def modal_analysis(
     beam
         The assembled model.
     max_frequency_hz
-        Keep every mode with f <= this [Hz].
+        Keep every mode with f <= this [Hz] (relative tolerance ``CUTOFF_RTOL``, so a mode that
+        defines the cut-off is kept however it rounds).
     n_modes
         Keep at least the first ``n_modes`` modes. If both are given, the larger set is kept.
     points_m
@@ -93,7 +145,7 @@ def modal_analysis(
     if n_modes is not None and n_modes < 0:
         raise ValueError(f"n_modes must be >= 0, got {n_modes}")
     w2_max = None if max_frequency_hz is None else (2 * math.pi * max_frequency_hz) ** 2
-    w2, v = _eig(beam, w2_max, int(n_modes or 0))
+    w2, v = _eig(beam, w2_max, int(n_modes or 0), CUTOFF_RTOL)
     if w2.size == 0:
         raise ValueError(
             f"no natural frequency at or below {max_frequency_hz} Hz; the fundamental is "
@@ -135,7 +187,7 @@ def _make_modes(
 
 
 def fe_mode_vectors(beam: BeamModel, modes: Modes) -> np.ndarray:
-    """Mass-normalised full-DOF vectors (2 n_nodes × n_modes) of ``modes`` on ``beam``.
+    """Mass-normalised full-DOF vectors (n_full_dofs × n_modes) of ``modes`` on ``beam``.
 
     Uses the vectors attached by :func:`modal_analysis`; for a :class:`Modes` built otherwise
     (or for another beam) the eigenproblem is solved again and each mode is matched by frequency.
@@ -147,19 +199,40 @@ def fe_mode_vectors(beam: BeamModel, modes: Modes) -> np.ndarray:
     """
     vec = getattr(modes, "_fe_vectors", None)
     same_beam = getattr(modes, "_fe_beam_id", None) == id(beam)
-    if same_beam and vec is not None and vec.shape == (2 * beam.n_nodes, len(modes.frequencies_hz)):
+    if same_beam and vec is not None and vec.shape == (beam.n_full_dofs, len(modes.frequencies_hz)):
         return vec
     f = np.asarray(modes.frequencies_hz, dtype=float)
     if f.size == 0:
         raise ValueError("no modes given")
     w2, v = _eig(beam, (2 * math.pi * f.max() * 1.01) ** 2, f.size)
     fb = np.sqrt(np.maximum(w2, 0)) / (2 * math.pi)
-    idx = np.array([int(np.argmin(np.abs(fb - fi))) for fi in f])
-    if np.any(np.abs(fb[idx] - f) > 1e-3 * f) or len(set(idx.tolist())) != idx.size:
+    # nearest unused natural frequency for each mode given (repeated frequencies — e.g. equal
+    # simply supported spans — must map to distinct modes)
+    idx = np.empty(f.size, dtype=int)
+    used: set[int] = set()
+    for j in np.argsort(f, kind="stable"):
+        free = [i for i in np.argsort(np.abs(fb - f[j]), kind="stable") if i not in used]
+        if not free:
+            raise ValueError("the modes given are not the natural modes of this beam model")
+        idx[j] = free[0]
+        used.add(int(free[0]))
+    if np.any(np.abs(fb[idx] - f) > 1e-3 * f):
         raise ValueError("the modes given are not the natural modes of this beam model")
     full = beam.expand(v[:, idx])
     shapes = np.asarray(beam.interpolation_matrix(np.asarray(modes.x_m)) @ full)
-    # Align the signs with the shapes given.
-    s = np.sign(np.sum(shapes * np.asarray(modes.shapes), axis=0))
-    s[s == 0] = 1.0
-    return full * s
+    given = np.asarray(modes.shapes)
+    # Align with the shapes given: the sign of each mode, and within a group of repeated
+    # frequencies the rotation of the basis that best matches them (orthogonal Procrustes;
+    # for a single mode this is the sign).
+    order = np.argsort(fb[idx], kind="stable")
+    groups, start = [], 0
+    for k in range(1, order.size + 1):
+        if k == order.size or fb[idx[order[k]]] > fb[idx[order[k - 1]]] * (1 + 1e-6):
+            groups.append(order[start:k])
+            start = k
+    out = full.copy()
+    for g in groups:
+        u, _, vt = np.linalg.svd(shapes[:, g].T @ given[:, g])
+        q = u @ vt
+        out[:, g] = full[:, g] @ q
+    return out
