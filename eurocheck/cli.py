@@ -7,6 +7,7 @@ run could not complete (message on stderr, nothing half-written).
 from __future__ import annotations
 
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -127,11 +128,11 @@ def _summary(console, run, written, seconds: float) -> None:
     """One line per finding (failed first), the verdict, warnings and what was written."""
     from rich.table import Table
 
-    checks = run.results["checks"]
+    checks = run.results.checks
     counts: dict[str, int] = {}
     for f in checks:
-        counts[f["status"]] = counts.get(f["status"], 0) + 1
-    verdict = run.results["verdict"]
+        counts[f.status] = counts.get(f.status, 0) + 1
+    verdict = run.results.verdict
     style = {"pass": "bold green", "fail": "bold red", "incomplete": "bold yellow"}[verdict]
     table = Table(box=None, show_header=True, pad_edge=False, expand=False)
     table.add_column("status", no_wrap=True)
@@ -141,19 +142,17 @@ def _summary(console, run, written, seconds: float) -> None:
     table.add_column("limit", no_wrap=True, justify="right")
     table.add_column("governing", no_wrap=True, max_width=36, overflow="ellipsis")
     order = {"fail": 0, "not-assessed": 1, "pass": 2, "info": 3, "not-applicable": 4}
-    shown = [
-        f for f in checks if f["status"] != "not-applicable"
-    ]  # counted below, listed in the report
-    for f in sorted(shown, key=lambda f: order.get(f["status"], 9)):
-        g = f.get("governing") or {}
-        speed = f"{g['speed_kmh']:.0f} km/h" if g.get("speed_kmh") is not None else None
-        gov = ", ".join(str(x) for x in (g.get("train"), speed) if x)
+    shown = [f for f in checks if f.status != "not-applicable"]  # counted below, in the report
+    for f in sorted(shown, key=lambda f: order.get(f.status, 9)):
+        g = f.governing
+        speed = f"{g.speed_kmh:.0f} km/h" if g.speed_kmh is not None else None
+        gov = ", ".join(str(x) for x in (g.train, speed) if x)
         table.add_row(
-            f"[{STATUS_STYLE.get(f['status'], '')}]{f['status']}[/]",
-            f"{_short_standard(f['standard'])} {f['clause'].split(',')[0]}",
-            f["title"],
-            _fmt(f.get("value"), f.get("unit", "")),
-            _fmt(f.get("limit"), f.get("unit", "")),
+            f"[{STATUS_STYLE.get(f.status, '')}]{f.status}[/]",
+            f"{_short_standard(f.standard)} {f.clause.split(',')[0]}",
+            f.title,
+            _fmt(f.value, f.unit),
+            _fmt(f.limit, f.unit),
             gov,
         )
     console.print(table)
@@ -174,8 +173,8 @@ def _short_standard(standard: str) -> str:
 
 
 def _fmt(value, unit: str) -> str:
-    if value is None:
-        return ""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return ""  # as results.json has it: null
     if isinstance(value, float):
         return f"{value:.4g} {unit}".strip()
     return f"{value} {unit}".strip()

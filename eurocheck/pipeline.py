@@ -30,9 +30,20 @@ from eurocheck.case import Case, CaseError, Problem, case_input_table, load_case
 from eurocheck.checks import RuleSet, load_ruleset
 from eurocheck.checks import evaluate as checks
 from eurocheck.checks.context import CheckContext, FigureA23Table
+from eurocheck.checks.finding import Finding
 from eurocheck.outdir import check_output_folder, commit_output_folder, staging_folder
 from eurocheck.resources import rules_dir
 from eurocheck.response import ENVELOPE_COLUMNS, Response, StaticEffects
+from eurocheck.results import (
+    BridgeSummary,
+    InputRow,
+    ModelAnalysis,
+    ModeSummary,
+    Results,
+    RuleRow,
+    StaticSummary,
+    case_echo,
+)
 from eurocheck.solvers.moving_force import solve_moving_force
 from eurocheck.solvers.speeds import resonant_speeds, speed_grid
 from eurocheck.structure.beam import BeamModel, Support, build_beam
@@ -62,7 +73,7 @@ class Run:
     case_path: Path
     ruleset: RuleSet
     responses: list[Response]
-    results: dict[str, Any]
+    results: Results
     warnings: list[str] = field(default_factory=list)
 
     @property
@@ -80,7 +91,7 @@ class Run:
     @property
     def exit_status(self) -> int:
         """0 when every assessed check passes, 1 when at least one fails."""
-        return 1 if self.results["verdict"] == "fail" else 0
+        return 1 if self.results.verdict == "fail" else 0
 
 
 # --------------------------------------------------------------------------- model building
@@ -159,7 +170,7 @@ def run_case(
             raise RunError(str(exc).strip("'\"")) from None
     for w in caught:
         messages.append(f"{w.category.__name__}: {w.message}")
-    run.results["warnings"] = messages
+    run.results = dataclasses.replace(run.results, warnings=messages)
     run.warnings = messages
     return run
 
@@ -264,8 +275,8 @@ def _run(
         figure_a23_table=_figure_a23(case),
     )
     findings = checks.evaluate_checks(context, responses, rs)
-    results = _results(case, path, data, rs, beam, il, responses, static, context, findings)
-    return Run(case, path, rs, responses, results)
+    done = _Analysed(beam, il, responses, static, context, findings)
+    return Run(case, path, rs, responses, _results(case, path, data, rs, done))
 
 
 def _figure_a23(case: Case) -> FigureA23Table | None:
@@ -400,16 +411,16 @@ def _software() -> dict[str, str]:
     return out
 
 
-def _static_dict(s: StaticEffects) -> dict[str, Any]:
-    return {
-        "deflection_max_m": list(map(float, s.deflection_max_m)),
-        "deflection_location_m": list(map(float, s.deflection_location_m)),
-        "moment_max_nm": float(s.moment_max_nm),
-        "moment_min_nm": float(s.moment_min_nm),
-        "shear_max_n": float(s.shear_max_n),
-        "end_rotation_max_rad": float(s.end_rotation_max_rad),
-        "notes": s.notes,
-    }
+@dataclass(frozen=True)
+class _Analysed:
+    """What the analysis steps of :func:`_run` produced, for :func:`_results`."""
+
+    beam: BeamModel
+    il: InfluenceLines
+    responses: Sequence[Response]
+    static: dict[str, StaticEffects]
+    context: CheckContext
+    findings: Sequence[Finding]
 
 
 def _along_deck(
@@ -445,141 +456,75 @@ def _along_deck(
     return out
 
 
-def _json_safe(obj: Any) -> Any:
-    if isinstance(obj, dict):
-        return {str(k): _json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_json_safe(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _json_safe(obj.tolist())
-    if isinstance(obj, np.generic):
-        return _json_safe(obj.item())
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
-
-
-def _results(
-    case: Case,
-    path: Path,
-    data: bytes,
-    rs: RuleSet,
-    beam: BeamModel,
-    il: InfluenceLines,
-    responses: Sequence[Response],
-    static: dict[str, StaticEffects],
-    context: CheckContext,
-    findings: Sequence[Any],
-) -> dict[str, Any]:
+def _results(case: Case, path: Path, data: bytes, rs: RuleSet, done: _Analysed) -> Results:
+    """The typed results document of the run (``warnings`` are added by :func:`run_case`)."""
     b = case.bridge
-    modes = {}
-    analysis = {}
-    for r in responses:
-        m = r.modes
-        modes[r.model] = {
-            "frequency_hz": [float(f) for f in m.frequencies_hz],
-            "modal_mass_kg": [float(x) for x in m.modal_masses_kg],
-            "x_m": [float(x) for x in m.x_m],
-            "shapes": [[float(v) for v in m.shapes[:, j]] for j in range(m.shapes.shape[1])],
-            "cutoff_hz": float(m.cutoff_hz),
-            "cutoff_rule": m.cutoff_rule,
-            "element_length_m": float(np.max(np.diff(beam.x))) if hasattr(beam, "x") else None,
-            "n_elements": int(len(beam.x) - 1) if hasattr(beam, "x") else None,
-        }
-        analysis[r.model] = {"damping": r.damping, "info": r.info}
-    return _json_safe(
-        {
-            "eurocheck_version": __version__,
-            "generated": _now(),
-            "name": case.name,
-            "description": case.description,
-            "case_file": path.name,
-            "case_sha256": hashlib.sha256(data).hexdigest(),
-            "ruleset_sha256": rs.sha256,
-            "case": _case_si(case),
-            "case_input": _input_with_defaults(case, data, path.name, rs, context, responses),
-            "bridge": {
-                "total_length_m": b.length_m,
-                "spans_m": list(b.spans),
-                "n0_hz": context.n0_hz,
-                "continuous": b.is_continuous,
-            },
-            "modes": modes,
-            "analysis": analysis,
-            "static": {k: _static_dict(v) for k, v in static.items()},
-            "envelope_along_deck": _along_deck(case, rs, il, responses),
-            "dynamic_factor": checks.dynamic_factor(context, rs),
-            "checks": [f.to_dict() for f in findings],
-            "verdict": checks.verdict(findings),
-            "rules": _rules_in_effect(rs),
-            "overlays": [str(p) for p in rs.files if p.parent.resolve() != rules_dir().resolve()],
-            "warnings": [],
-            "software": _software(),
-        }
+    # The mesh fields were always null: BeamModel has ``x_m``, not ``x``. Kept null so that
+    # results.json stays as it was; filling them is a separate, visible change.
+    modes = {r.model: ModeSummary.from_modes(r.modes) for r in done.responses}
+    return Results(
+        eurocheck_version=__version__,
+        generated=_now(),
+        name=case.name,
+        description=case.description,
+        case_file=path.name,
+        case_sha256=hashlib.sha256(data).hexdigest(),
+        ruleset_sha256=rs.sha256,
+        case=case_echo(case),
+        case_input=_input_with_defaults(case, data, path.name, rs, done),
+        bridge=BridgeSummary(
+            total_length_m=b.length_m,
+            spans_m=list(b.spans),
+            n0_hz=done.context.n0_hz,
+            continuous=b.is_continuous,
+        ),
+        modes=modes,
+        analysis={r.model: ModelAnalysis(r.damping, r.info) for r in done.responses},
+        static={k: StaticSummary.from_effects(v) for k, v in done.static.items()},
+        envelope_along_deck=_along_deck(case, rs, done.il, done.responses),
+        dynamic_factor=checks.dynamic_factor(done.context, rs),
+        checks=list(done.findings),
+        verdict=checks.verdict(done.findings),
+        rules=[RuleRow.from_rule(rid, rule) for rid, rule in rs.items()],
+        overlays=[str(p) for p in rs.files if p.parent.resolve() != rules_dir().resolve()],
+        software=_software(),
     )
 
 
 def _input_with_defaults(
-    case: Case,
-    data: bytes,
-    name: str,
-    rs: RuleSet,
-    context: CheckContext,
-    responses: Sequence[Response],
-) -> list[dict[str, Any]]:
+    case: Case, data: bytes, name: str, rs: RuleSet, done: _Analysed
+) -> list[InputRow]:
     """The case values as written, then every value the run took from the rules or a default.
 
     Rows taken from ``rules/`` carry the rule's provenance (``recommended`` values are flagged in
     the report for confirmation); tool defaults carry ``default``.
     """
-    rows = case_input_table(case, data, name)
-    written = {r["key"] for r in rows}
-    for r in rows:
-        r["provenance"] = "case"
+    rows = [InputRow(**r, provenance="case") for r in case_input_table(case, data, name)]
+    written = {r.key for r in rows}
 
     def add(key: str, used: str, unit: str, provenance: str, note: str) -> None:
         if key not in written:
-            rows.append(
-                {
-                    "key": key,
-                    "written": f"(not given: {note})",
-                    "used": used,
-                    "unit": unit,
-                    "line": None,
-                    "provenance": provenance,
-                }
-            )
+            rows.append(InputRow(key, f"(not given: {note})", used, unit, None, provenance))
 
     def prov(rule_id: str) -> str:
         return rs[rule_id].provenance
 
-    if case.bridge.damping == "table" and responses:
-        zeta = responses[0].damping.get("zeta")
+    if case.bridge.damping == "table" and done.responses:
+        zeta = done.responses[0].damping.get("zeta")
         rows.append(
-            {
-                "key": "bridge.damping (Table 6.6)",
-                "written": "table",
-                "used": f"{zeta:.6g}",
-                "unit": "-",
-                "line": None,
-                "provenance": prov("en1991-2.damping"),
-            }
+            InputRow(
+                key="bridge.damping (Table 6.6)",
+                written="table",
+                used=f"{zeta:.6g}",
+                unit="-",
+                line=None,
+                provenance=prov("en1991-2.damping"),
+            )
         )
     v_min, v_max = checks.speed_range(case.line.max_line_speed, rs)
-    add(
-        "analysis.speeds.min",
-        f"{v_min:.6g}",
-        "m/s",
-        prov("en1991-2.speed-range"),
-        "EN 1991-2 6.4.6.2",
-    )
-    add(
-        "analysis.speeds.max",
-        f"{v_max:.6g}",
-        "m/s",
-        prov("en1991-2.speed-range"),
-        "1.2 × max line speed, 6.4.6.2",
-    )
+    speed_range = prov("en1991-2.speed-range")
+    add("analysis.speeds.min", f"{v_min:.6g}", "m/s", speed_range, "EN 1991-2 6.4.6.2")
+    add("analysis.speeds.max", f"{v_max:.6g}", "m/s", speed_range, "1.2 × max line speed, 6.4.6.2")
     add(
         "analysis.speeds.step",
         f"{case.analysis.speeds.step:.6g}",
@@ -596,7 +541,7 @@ def _input_with_defaults(
     )
     add(
         "line.classification_factor",
-        f"{context.alpha:.6g}",
+        f"{done.context.alpha:.6g}",
         "-",
         prov("en1991-2.lm71"),
         "recommended α",
@@ -604,80 +549,6 @@ def _input_with_defaults(
     add("analysis.trains", "[HSLM-A]", "", "default", "all ten HSLM-A trains")
     add("analysis.models", "[moving-force]", "", "default", "moving-force model")
     return rows
-
-
-def _rules_in_effect(rs: RuleSet) -> list[dict[str, Any]]:
-    rows = []
-    for rid, rule in rs.items():
-        rows.append(
-            {
-                "id": rid,
-                "standard": rule.standard,
-                "clause": rule.clause,
-                "title": rule.title,
-                "provenance": rule.provenance,
-                "evidence": rule.evidence,
-                "source": rule.source,
-                "values": {k: p.text for k, p in rule.params.items()},
-                "formula": "; ".join(
-                    (f"{k}: {f.text}" if k != "formula" else f.text)
-                    for k, f in rule.formulas.items()
-                ),
-            }
-        )
-    return rows
-
-
-def _case_si(case: Case) -> dict[str, Any]:
-    b, ln, a = case.bridge, case.line, case.analysis
-    supports = []
-    for s in b.supports:
-        if isinstance(s, str):
-            supports.append({"type": s, "vertical_n_m": None, "rotational_nm_rad": None})
-        else:
-            supports.append(
-                {"type": "elastic", "vertical_n_m": s.vertical, "rotational_nm_rad": s.rotational}
-            )
-    return {
-        "name": case.name,
-        "bridge": {
-            "spans_m": list(b.spans),
-            "bending_stiffness_nm2": b.per_span("bending_stiffness"),
-            "mass_kg_m": b.per_span("mass"),
-            "damping": b.damping,
-            "construction": b.construction,
-            "supports": supports,
-            "track": b.track,
-            "continuous": b.is_continuous,
-            "cover_depth_m": b.cover_depth,
-            "determinant_length_m": b.determinant_length,
-            "element_length_m": b.element_length,
-        },
-        "line": {
-            "max_line_speed_ms": ln.max_line_speed,
-            "track_maintenance": ln.track_maintenance,
-            "classification_factor": ln.classification_factor,
-        },
-        "analysis": {
-            "trains": list(a.trains),
-            "speeds": {
-                "min_ms": a.speeds.min,
-                "max_ms": a.speeds.max,
-                "step_ms": a.speeds.step,
-                "refine": a.speeds.refine,
-            },
-            "models": list(a.models),
-            "hslm_b": a.hslm_b.model_dump() if a.hslm_b else None,
-            "modes": a.modes.model_dump(),
-            "deck_point_spacing_m": a.deck_point_spacing,
-            "time_step_s": a.time_step,
-            "static_correction": a.static_correction,
-            "load_distribution_length_m": a.load_distribution_length,
-            "both_directions": a.both_directions,
-            "figure_a23": a.figure_a23.model_dump() if a.figure_a23 else None,
-        },
-        "rules": case.rules.model_dump(),
-    }
 
 
 # --------------------------------------------------------------------------- outputs
@@ -712,7 +583,7 @@ def write_outputs(run: Run, out_dir: Path, formats: Sequence[str] = OUTPUT_FORMA
     try:
         if "json" in formats:
             (tmp / "results.json").write_text(
-                json.dumps(run.results, indent=2, ensure_ascii=False, allow_nan=False) + "\n",
+                json.dumps(run.results.to_json_dict(), indent=2, ensure_ascii=False, allow_nan=False) + "\n",
                 encoding="utf-8",
             )
         if "csv" in formats:

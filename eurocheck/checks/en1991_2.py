@@ -10,7 +10,6 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 from eurocheck.checks.common import KMH
 from eurocheck.checks.context import CheckContext
@@ -18,6 +17,8 @@ from eurocheck.checks.ruleset import RuleSet
 
 __all__ = [
     "Decision",
+    "DynamicFactor",
+    "SpanPhi",
     "additional_damping",
     "damping_ratio",
     "determinant_length",
@@ -137,15 +138,40 @@ def reduced_phi(
     return red, f"reduced for cover h = {cover_m:g} m, eq. (6.6): {phi:.3f} → {red:.3f}"
 
 
-def dynamic_factor(context: CheckContext, ruleset: RuleSet) -> dict[str, Any]:
+@dataclass(frozen=True)
+class SpanPhi:
+    """The dynamic factor of one span: L_Φ, Φ before and after the cover reduction."""
+
+    span_m: float
+    L_phi_m: float
+    phi_unreduced: float
+    phi: float
+
+
+@dataclass(frozen=True)
+class DynamicFactor:
+    """EN 1991-2 6.4.5: the Φ2 or Φ3 used for the static load models (``results.json``
+    ``dynamic_factor``; the JSON keys are the field names, in this order)."""
+
+    symbol: str  #: "Φ2" (careful maintenance) or "Φ3"
+    maintenance: str
+    phi: float  #: the largest over the spans
+    L_phi_m: float  #: L_Φ of the governing span
+    L_phi_method: str  #: how L_Φ was determined (Table 6.2)
+    reduction: str  #: the cover reduction applied, in words
+    formula: str
+    clause: str
+    provenance: str
+    per_span: tuple[SpanPhi, ...]
+
+
+def dynamic_factor(context: CheckContext, ruleset: RuleSet) -> DynamicFactor:
     """EN 1991-2 6.4.5: the dynamic factor Φ2 or Φ3 used for the static load models.
 
     Returns
     -------
-    dict
-        ``symbol`` ("Φ2"/"Φ3"), ``maintenance``, ``phi`` (the largest over the spans),
-        ``L_phi_m``, ``L_phi_method``, ``reduction``, ``formula``, ``clause`` and ``per_span``
-        (one entry per span with ``span_m``, ``L_phi_m``, ``phi_unreduced``, ``phi``).
+    DynamicFactor
+        Φ of the governing span (the largest over the spans), with one :class:`SpanPhi` per span.
     """
     careful = context.track_maintenance == "careful"
     key = "phi2" if careful else "phi3"
@@ -166,22 +192,20 @@ def dynamic_factor(context: CheckContext, ruleset: RuleSet) -> dict[str, Any]:
         phi, reduction = reduced_phi(
             unreduced, context.cover_depth_m, context.construction, ruleset
         )
-        per_span.append(
-            {"span_m": float(span), "L_phi_m": L_phi, "phi_unreduced": unreduced, "phi": phi}
-        )
-    governing = max(per_span, key=lambda d: d["phi"])
-    return {
-        "symbol": "Φ2" if careful else "Φ3",
-        "maintenance": context.track_maintenance,
-        "phi": governing["phi"],
-        "L_phi_m": governing["L_phi_m"],
-        "L_phi_method": how,
-        "reduction": reduction,
-        "formula": rule.formula.text,
-        "clause": f"EN 1991-2 {rule.clause}",
-        "provenance": rule.provenance,
-        "per_span": per_span,
-    }
+        per_span.append(SpanPhi(float(span), L_phi, unreduced, phi))
+    governing = max(per_span, key=lambda d: d.phi)
+    return DynamicFactor(
+        symbol="Φ2" if careful else "Φ3",
+        maintenance=context.track_maintenance,
+        phi=governing.phi,
+        L_phi_m=governing.L_phi_m,
+        L_phi_method=how,
+        reduction=reduction,
+        formula=rule.formula.text,
+        clause=f"EN 1991-2 {rule.clause}",
+        provenance=rule.provenance,
+        per_span=tuple(per_span),
+    )
 
 
 def n0_estimate(delta_0_m: float, ruleset: RuleSet) -> float:

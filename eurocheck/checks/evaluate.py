@@ -21,6 +21,7 @@ ratios (%).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from typing import Any
@@ -33,6 +34,7 @@ from eurocheck.checks.common import KMH, as_float, compare, governing_of, has_co
 from eurocheck.checks.context import CheckContext
 from eurocheck.checks.en1990_a2 import frequency_cutoff
 from eurocheck.checks.en1991_2 import (
+    DynamicFactor,
     additional_damping,
     damping_ratio,
     dynamic_factor,
@@ -153,16 +155,16 @@ def check_n0_limits(
 def check_dynamic_factor(context: CheckContext, ruleset: RuleSet) -> Finding:
     """EN 1991-2 6.4.5: the Φ2 / Φ3 used for the static load models, with L_Φ."""
     df = dynamic_factor(context, ruleset)
-    rule = ruleset["en1991-2.phi2" if df["maintenance"] == "careful" else "en1991-2.phi3"]
+    rule = ruleset["en1991-2.phi2" if df.maintenance == "careful" else "en1991-2.phi3"]
     return make_finding(
         rule,
         "info",
-        value=df["phi"],
+        value=df.phi,
         unit="",
-        formula=df["formula"],
-        reason=f"{df['symbol']} at L_Φ = {df['L_phi_m']:.4g} m: {df['L_phi_method']}; {df['reduction']}",
+        formula=df.formula,
+        reason=f"{df.symbol} at L_Φ = {df.L_phi_m:.4g} m: {df.L_phi_method}; {df.reduction}",
         required=False,
-        details=df,
+        details=dataclasses.asdict(df),
     )
 
 
@@ -176,7 +178,7 @@ def check_annex_c(
     if n0 is None:
         return make_finding(rule, "not-assessed", reason="n0 unknown", required=False)
     v = context.max_line_speed_ms
-    L_phi = df["L_phi_m"]
+    L_phi = df.L_phi_m
     K, p1 = en1991_2.phi_prime(v, L_phi, n0, ruleset)
     p2 = en1991_2.phi_double_prime(v, L_phi, n0, ruleset)
     form = rule.formulas[context.track_maintenance]
@@ -453,7 +455,7 @@ def check_design_load_effect(
             continue
         for speed in np.unique(v[ok]):
             if speed not in phi2_at:
-                phi2_at[speed] = en1991_2.phi_double_prime(speed / KMH, df["L_phi_m"], n0, ruleset)
+                phi2_at[speed] = en1991_2.phi_double_prime(speed / KMH, df.L_phi_m, n0, ruleset)
         p2 = np.array([phi2_at.get(s, np.nan) for s in v])
         val = _formula_rows(rule, phi_dyn=p, phi_double_prime=p2, y_stat=y)
         val = np.where(ok, val, -np.inf)
@@ -536,14 +538,14 @@ def classified_models(context: CheckContext, with_sw2: bool) -> list[str]:
 
 
 def classified_deflections(
-    context: CheckContext, df: dict[str, Any], models: Sequence[str], ruleset: RuleSet
+    context: CheckContext, df: DynamicFactor, models: Sequence[str], ruleset: RuleSet
 ) -> list[dict[str, Any]]:
     """Per span and load model: δ = Φ(span) × α(model) × δ(model), downward positive [m]."""
     out = []
     for m in models:
         eff = context.static_effects[m]
         a = alpha_factor(context, m, ruleset)
-        for i, (span, ps) in enumerate(zip(context.spans_m, df["per_span"], strict=True)):
+        for i, (span, ps) in enumerate(zip(context.spans_m, df.per_span, strict=True)):
             if i >= len(eff.deflection_max_m):
                 continue
             locs = eff.deflection_location_m
@@ -552,9 +554,9 @@ def classified_deflections(
                     "span": i + 1,
                     "L_m": float(span),
                     "load_model": m,
-                    "phi": ps["phi"],
+                    "phi": ps.phi,
                     "alpha": a,
-                    "delta_m": ps["phi"] * a * eff.deflection_max_m[i],
+                    "delta_m": ps.phi * a * eff.deflection_max_m[i],
                     "location_m": as_float(locs[i]) if i < len(locs) else None,
                 }
             )
@@ -562,7 +564,7 @@ def classified_deflections(
 
 
 def _static_route(
-    context: CheckContext, df: dict[str, Any], effect: str, ruleset: RuleSet
+    context: CheckContext, df: DynamicFactor, effect: str, ruleset: RuleSet
 ) -> tuple[float, str] | None:
     """Φ × α × (LM71 "+" SW/0) for one load effect: the more unfavourable of LM71 and SW/0."""
     models = classified_models(context, with_sw2=False)
@@ -576,7 +578,7 @@ def _static_route(
     else:
         vals = [
             (
-                df["phi"]
+                df.phi
                 * alpha_factor(context, m, ruleset)
                 * context.static_effects[m].moment_max_nm,
                 m,
@@ -587,7 +589,7 @@ def _static_route(
     if not vals:
         return None
     v, m, a = max(vals)
-    return v, f"{df['symbol']} × α × {m} = {v:.4g} (α = {a:g})"
+    return v, f"{df.symbol} × α × {m} = {v:.4g} (α = {a:g})"
 
 
 # --- EN 1990 A2 --------------------------------------------------------------------------------
@@ -732,7 +734,7 @@ def check_vertical_deflection(context: CheckContext, ruleset: RuleSet) -> Findin
         formula=f"δ ≤ L / {ratio:g}",
         governing=Governing(model="static", train=w["load_model"], location_m=w["location_m"]),
         reason=(
-            f"span {w['span']} (L = {w['L_m']:g} m): {df['symbol']} = {w['phi']:.4g} × "
+            f"span {w['span']} (L = {w['L_m']:g} m): {df.symbol} = {w['phi']:.4g} × "
             f"α = {w['alpha']:g} × δ({w['load_model']}) = {w['delta_m'] * 1000:.4g} mm; "
             f"limit L/{ratio:g} = {w['limit_m'] * 1000:.4g} mm; load models: {', '.join(models)}"
         ),
@@ -810,8 +812,8 @@ def check_comfort_deflection(
     df = dynamic_factor(context, ruleset)
     V = context.max_line_speed_ms * KMH
     worst = None
-    for i, (span, ps) in enumerate(zip(context.spans_m, df["per_span"], strict=True)):
-        delta = ps["phi"] * se["LM71"].deflection_max_m[i]  # α = 1.0 for this check
+    for i, (span, ps) in enumerate(zip(context.spans_m, df.per_span, strict=True)):
+        delta = ps.phi * se["LM71"].deflection_max_m[i]  # α = 1.0 for this check
         need, how = en1990_a2.comfort_deflection_limit(
             context.figure_a23_table,
             span,
@@ -841,7 +843,7 @@ def check_comfort_deflection(
         required=required,
         formula="L/δ ≥ (L/δ)Figure A2.3 / b_v × factor",
         governing=Governing(model="static", train="LM71"),
-        reason=f"span {i + 1}: L/δ = {actual:.4g} with δ from LM71 × {df['symbol']}, α = 1.0; required {how} (comfort level '{level}')",
+        reason=f"span {i + 1}: L/δ = {actual:.4g} with δ from LM71 × {df.symbol}, α = 1.0; required {how} (comfort level '{level}')",
         details={"figure_source": context.figure_a23_table.source},
     )
 

@@ -160,31 +160,31 @@ def _ctx(**kw):
 def test_dynamic_factor_and_cover_reduction(rules):
     # careful, L = 20 m: Φ2 = 1.44 / (4.472136 − 0.2) + 0.82 = 1.44 / 4.272136 + 0.82 = 1.157068
     d = dynamic_factor(_ctx(), rules)
-    assert (d["symbol"], d["L_phi_m"]) == ("Φ2", 20.0)
-    assert d["phi"] == pytest.approx(1.157068, abs=1e-6)
+    assert (d.symbol, d.L_phi_m) == ("Φ2", 20.0)
+    assert d.phi == pytest.approx(1.157068, abs=1e-6)
     # cover h = 1.5 m on a concrete deck: Φ2,red = 1.157068 − 0.05 = 1.107068
     d = dynamic_factor(_ctx(cover_depth_m=1.5), rules)
-    assert d["phi"] == pytest.approx(1.107068, abs=1e-6)
-    assert "eq. (6.6)" in d["reduction"]
+    assert d.phi == pytest.approx(1.107068, abs=1e-6)
+    assert "eq. (6.6)" in d.reduction
     # h = 3 m: 1.157068 − 0.2 = 0.957 → floor 1.0
-    assert dynamic_factor(_ctx(cover_depth_m=3.0), rules)["phi"] == pytest.approx(1.0)
+    assert dynamic_factor(_ctx(cover_depth_m=3.0), rules).phi == pytest.approx(1.0)
     # a steel deck is not reduced
     d = dynamic_factor(_ctx(cover_depth_m=1.5, construction="steel"), rules)
-    assert d["phi"] == pytest.approx(1.157068, abs=1e-6)
+    assert d.phi == pytest.approx(1.157068, abs=1e-6)
     # continuous 3 × 20 m, standard: L_Φ = 1.3 × 20 = 26 m;
     # Φ3 = 2.16 / (5.099020 − 0.2) + 0.73 = 0.440904 + 0.73 = 1.170904
     d = dynamic_factor(
         _ctx(spans_m=[20.0] * 3, continuous=True, track_maintenance="standard"), rules
     )
-    assert d["L_phi_m"] == pytest.approx(26.0)
-    assert d["phi"] == pytest.approx(1.170904, abs=1e-6)
+    assert d.L_phi_m == pytest.approx(26.0)
+    assert d.phi == pytest.approx(1.170904, abs=1e-6)
     # series of simply supported spans 10 m and 20 m: per span; the largest Φ reported
     d = dynamic_factor(_ctx(spans_m=[10.0, 20.0]), rules)
-    assert [s["phi"] for s in d["per_span"]] == [
+    assert [s.phi for s in d.per_span] == [
         pytest.approx(1.306112, abs=1e-6),
         pytest.approx(1.157068, abs=1e-6),
     ]
-    assert d["phi"] == pytest.approx(1.306112, abs=1e-6)
+    assert d.phi == pytest.approx(1.306112, abs=1e-6)
 
 
 def test_speed_range_and_resonant_speeds(rules):
