@@ -89,6 +89,11 @@ class Run:
         return df[first + [c for c in df.columns if c not in first]]
 
     @property
+    def results_json(self) -> dict[str, Any]:
+        """What ``results.json`` holds: :meth:`Results.to_json_dict` of :attr:`results`."""
+        return self.results.to_json_dict()
+
+    @property
     def exit_status(self) -> int:
         """0 when every assessed check passes, 1 when at least one fails."""
         return 1 if self.results.verdict == "fail" else 0
@@ -583,7 +588,7 @@ def write_outputs(run: Run, out_dir: Path, formats: Sequence[str] = OUTPUT_FORMA
     try:
         if "json" in formats:
             (tmp / "results.json").write_text(
-                json.dumps(run.results.to_json_dict(), indent=2, ensure_ascii=False, allow_nan=False) + "\n",
+                json.dumps(run.results_json, indent=2, ensure_ascii=False, allow_nan=False) + "\n",
                 encoding="utf-8",
             )
         if "csv" in formats:

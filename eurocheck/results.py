@@ -27,6 +27,7 @@ from eurocheck.checks.rulefile import Rule
 from eurocheck.response import Modes, StaticEffects
 
 __all__ = [
+    "RESULTS_KEYS",
     "BridgeSummary",
     "DynamicFactor",
     "InputRow",

@@ -45,9 +45,8 @@ def test_readme_example_passes_every_assessed_check(tmp_path: Path):
     5 Hz span fails the deck acceleration (exit status 1)."""
     box = run_case(ROOT / "examples" / "box-girder-20m.yaml")
     assert box.exit_status == 0
-    assert box.results["verdict"] == "incomplete"
-    assert not [f for f in box.results["checks"] if f["status"] == "fail"]
-    acc = next(
-        f for f in box.results["checks"] if f["id"].startswith("en1990-a2.deck-acceleration")
-    )
-    assert acc["status"] == "pass" and acc["value"] < acc["limit"]
+    assert box.results.verdict == "incomplete"
+    assert not [f for f in box.results.checks if f.status == "fail"]
+    acc = box.results.finding("en1990-a2.deck-acceleration[moving-force]")
+    assert acc is not None
+    assert acc.status == "pass" and acc.value < acc.limit

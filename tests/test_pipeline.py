@@ -46,7 +46,7 @@ def test_load_distribution_reaches_the_solver(plain, tmp_path: Path):
     a0 = plain.envelopes.deck_acc_max_ms2.max()
     a1 = spread.envelopes.deck_acc_max_ms2.max()
     assert a1 < a0 * 0.995
-    assert spread.results["case"]["analysis"]["load_distribution_length_m"] == pytest.approx(2.4)
+    assert spread.results.case["analysis"]["load_distribution_length_m"] == pytest.approx(2.4)
     assert spread.responses[0].info["load_distribution"]
 
 
@@ -62,10 +62,10 @@ def test_default_speed_range_and_alpha_come_from_rules_with_provenance(tmp_path:
     speeds = run.envelopes.speed_kmh
     assert speeds.min() == pytest.approx(144.0)  # 40 m/s (EN 1991-2 6.4.6.2)
     assert speeds.max() == pytest.approx(360.0)  # 1.2 × 300 km/h
-    rows = {r["key"]: r for r in run.results["case_input"]}
-    assert rows["analysis.speeds.min"]["provenance"] == "recommended"
-    assert rows["line.classification_factor"]["provenance"] == "recommended"
-    assert rows["bridge.spans"]["provenance"] == "case"
+    rows = {r.key: r for r in run.results.case_input}
+    assert rows["analysis.speeds.min"].provenance == "recommended"
+    assert rows["line.classification_factor"].provenance == "recommended"
+    assert rows["bridge.spans"].provenance == "case"
 
 
 def test_table_damping_and_additional_damping(tmp_path: Path):

@@ -1,7 +1,7 @@
-"""Render the design report: results dict + Responses → context → HTML (jinja2) → PDF.
+"""Render the design report: Results + Responses → context → HTML (jinja2) → PDF.
 
-The report only renders what the pipeline computed: it reads ``results`` (exactly what is written
-to ``results.json``) and the :class:`~eurocheck.response.Response` objects for the curves, and it
+The report only renders what the pipeline computed: it reads the typed
+:class:`~eurocheck.results.Results` (the document written to ``results.json``) and the :class:`~eurocheck.response.Response` objects for the curves, and it
 never evaluates a criterion. Limits drawn on the figures come from the findings.
 
 Heavy dependencies are imported lazily: matplotlib only when a report is rendered (HTML or PDF),
@@ -25,8 +25,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
+from eurocheck.checks.finding import Finding, Governing
 from eurocheck.report.style import fmt, fmt_fixed, is_number
 from eurocheck.resources import templates_dir
+from eurocheck.results import Results, RuleRow
 
 if TYPE_CHECKING:
     from eurocheck.report.figures import Limit
@@ -59,7 +61,10 @@ VERDICT_TEXT = {
     "fail": "FAIL: at least one check fails",
     "incomplete": "INCOMPLETE: no assessed check fails; some were not assessed",
 }
+#: Finding ids the report draws from: the deck acceleration per model (``[model]`` appended)
+#: and the Annex C finding that records φ″ at the maximum line speed.
 DECK_ACC_ID = "en1990-a2.deck-acceleration"
+ANNEX_C_ID = "en1991-2.annex-c-dynamic-factor"
 #: Resonant speeds printed side by side per table row.
 RESONANT_PER_ROW = 3
 
@@ -71,21 +76,12 @@ class ReportError(RuntimeError):
 # ------------------------------------------------------------------------------ small helpers
 
 
-def _get(d: Any, *keys: str, default: Any = None) -> Any:
-    for k in keys:
-        if not isinstance(d, Mapping) or k not in d:
-            return default
-        d = d[k]
-    return d
-
-
-def _date(results: Mapping[str, Any]) -> tuple[str, str]:
+def _date(results: Results) -> tuple[str, str]:
     """(ISO timestamp, display date) of the run: ``generated``, else SOURCE_DATE_EPOCH, else now."""
-    gen = results.get("generated")
     dt = None
-    if isinstance(gen, str):
+    if results.generated:
         try:
-            dt = datetime.fromisoformat(gen)
+            dt = datetime.fromisoformat(results.generated)
         except ValueError:
             dt = None
     if dt is None:
@@ -97,19 +93,17 @@ def _date(results: Mapping[str, Any]) -> tuple[str, str]:
     return dt.isoformat(), dt.strftime("%d %B %Y, %H:%M UTC")
 
 
-def _governing_parts(g: Mapping[str, Any] | None) -> list[str]:
+def _governing_parts(g: Governing) -> list[str]:
     """The governing case as short lines: model, train, speed, location."""
-    if not g:
-        return []
     parts = []
-    if g.get("model"):
-        parts.append(str(g["model"]))
-    if g.get("train"):
-        parts.append(str(g["train"]))
-    if is_number(g.get("speed_kmh")):
-        parts.append(f"{g['speed_kmh']:.1f} km/h")
-    if is_number(g.get("location_m")):
-        parts.append(f"x = {g['location_m']:.2f} m")
+    if g.model:
+        parts.append(str(g.model))
+    if g.train:
+        parts.append(str(g.train))
+    if is_number(g.speed_kmh):
+        parts.append(f"{g.speed_kmh:.1f} km/h")
+    if is_number(g.location_m):
+        parts.append(f"x = {g.location_m:.2f} m")
     return parts
 
 
@@ -130,14 +124,14 @@ def pretty_unit(unit: str) -> str:
     return unit
 
 
-def finding_display(c: Mapping[str, Any]) -> dict[str, str]:
+def finding_display(f: Finding) -> dict[str, str]:
     """Value, limit and unit of a finding as the report prints them (display units).
 
     Lengths in m below 1 m print in mm, moments in MN·m, forces in kN; text values and limits
     (e.g. a range "4 – 10.08") print as they are.
     """
-    value, limit = c.get("value"), c.get("limit")
-    unit = pretty_unit(str(c.get("unit") or ""))
+    value, limit = f.value, f.limit
+    unit = pretty_unit(f.unit or "")
     if unit in _DISPLAY_UNITS:
         new, factor, above = _DISPLAY_UNITS[unit]
         nums = [abs(float(v)) for v in (value, limit) if is_number(v)]
@@ -149,14 +143,12 @@ def finding_display(c: Mapping[str, Any]) -> dict[str, str]:
     return {"value": fmt(value), "limit": fmt(limit), "unit": unit}
 
 
-def _finding_rows(checks: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+def _finding_rows(checks: Sequence[Finding]) -> list[dict[str, Any]]:
     rows = []
-    order = sorted(
-        range(len(checks)), key=lambda i: (STATUS_ORDER.get(checks[i].get("status", ""), 9), i)
-    )
+    order = sorted(range(len(checks)), key=lambda i: (STATUS_ORDER.get(checks[i].status, 9), i))
     for i in order:
         c = checks[i]
-        u = c.get("utilisation")
+        u = c.utilisation
         util = None
         if is_number(u):
             util = {
@@ -164,89 +156,58 @@ def _finding_rows(checks: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
                 "width": max(0.0, min(100.0, 100 * u)),
                 "over": u > 1.0,
             }
-        status = str(c.get("status", ""))
         rows.append(
             {
-                "id": c.get("id", ""),
-                "standard": c.get("standard", ""),
-                "clause": c.get("clause", ""),
-                "title": c.get("title", ""),
+                "id": c.id,
+                "standard": c.standard,
+                "clause": c.clause,
+                "title": c.title,
                 **finding_display(c),
                 "util": util,
-                "status": status,
-                "status_text": STATUS_TEXT.get(status, status.upper()),
-                "governing": _governing_parts(c.get("governing")),
-                "value_is_text": isinstance(c.get("value"), str),
-                "limit_is_text": isinstance(c.get("limit"), str),
-                "reason": c.get("reason", ""),
-                "formula": c.get("formula", ""),
-                "to_confirm": c.get("provenance") == "recommended",
-                "provenance": c.get("provenance", ""),
+                "status": c.status,
+                "status_text": STATUS_TEXT.get(c.status, c.status.upper()),
+                "governing": _governing_parts(c.governing),
+                "value_is_text": isinstance(c.value, str),
+                "limit_is_text": isinstance(c.limit, str),
+                "reason": c.reason,
+                "formula": c.formula,
+                "to_confirm": c.provenance == "recommended",
+                "provenance": c.provenance,
             }
         )
     return rows
 
 
-def _flatten(d: Any, prefix: str = "") -> list[tuple[str, Any]]:
-    out: list[tuple[str, Any]] = []
-    if isinstance(d, Mapping):
-        for k, v in d.items():
-            out += _flatten(v, f"{prefix}.{k}" if prefix else str(k))
-    elif isinstance(d, list) and d and all(isinstance(v, Mapping) for v in d):
-        for i, v in enumerate(d):
-            out += _flatten(v, f"{prefix}[{i}]")
-    else:
-        out.append((prefix, d))
-    return out
-
-
-def _input_rows(results: Mapping[str, Any]) -> list[dict[str, Any]]:
-    rows = results.get("case_input")
-    if rows:
-        return [
-            {
-                "key": r.get("key", ""),
-                "written": r.get("written", ""),
-                "used": r.get("used", ""),
-                "unit": pretty_unit(str(r.get("unit") or "")),
-                "line": r.get("line") if r.get("line") is not None else "",
-                "to_confirm": r.get("provenance") in ("recommended", "default"),
-            }
-            for r in rows
-        ]
-    # fallback: the SI echo only
+def _input_rows(results: Results) -> list[dict[str, Any]]:
     return [
         {
-            "key": k,
-            "written": "",
-            "used": fmt(v) if is_number(v) else str(v),
-            "unit": "",
-            "line": "",
-            "to_confirm": False,
+            "key": r.key,
+            "written": r.written,
+            "used": r.used,
+            "unit": pretty_unit(r.unit or ""),
+            "line": r.line if r.line is not None else "",
+            "to_confirm": r.provenance in ("recommended", "default"),
         }
-        for k, v in _flatten(results.get("case", {}))
+        for r in results.case_input
     ]
 
 
-def _rule_rows(rules: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
-    rows = []
-    for r in rules:
-        vals = r.get("values") or {}
-        rows.append(
-            {
-                "id": r.get("id", ""),
-                "standard": r.get("standard", ""),
-                "clause": r.get("clause", ""),
-                "title": r.get("title", ""),
-                "provenance": r.get("provenance", ""),
-                "evidence": r.get("evidence", ""),
-                "source": r.get("source", ""),
-                "vals": "; ".join(f"{k} = {v}" for k, v in vals.items()),
-                "formula": r.get("formula", ""),
-                "to_confirm": r.get("provenance") == "recommended",
-            }
-        )
-    return rows
+def _rule_rows(rules: Sequence[RuleRow]) -> list[dict[str, Any]]:
+    return [
+        {
+            "id": r.id,
+            "standard": r.standard,
+            "clause": r.clause,
+            "title": r.title,
+            "provenance": r.provenance,
+            "evidence": r.evidence,
+            "source": r.source,
+            "vals": "; ".join(f"{k} = {v}" for k, v in r.values.items()),
+            "formula": r.formula,
+            "to_confirm": r.provenance == "recommended",
+        }
+        for r in rules
+    ]
 
 
 def _chunks(items: list[Any], n: int) -> list[list[Any]]:
@@ -261,15 +222,17 @@ def _kv(label: str, value: Any, unit: str = "") -> dict[str, str]:
     return {"label": label, "value": value if isinstance(value, str) else fmt(value), "unit": unit}
 
 
-def _bridge_rows(results: Mapping[str, Any]) -> list[dict[str, str]]:
-    b = _get(results, "case", "bridge", default={}) or {}
-    br = results.get("bridge") or {}
-    spans = br.get("spans_m") or b.get("spans_m") or []
+def _bridge_rows(results: Results) -> list[dict[str, str]]:
+    """The deck as analysed (``bridge``) and as input (the SI echo ``case``)."""
+    br = results.bridge
+    if br is None:
+        return []
+    b = results.case.get("bridge", {})
     rows = [
-        _kv("spans", " + ".join(f"{s:g}" for s in spans), "m"),
-        _kv("total length", br.get("total_length_m", sum(spans) if spans else None), "m"),
-        _kv("continuous deck", "yes" if br.get("continuous") else "no"),
-        _kv("fundamental frequency n0", br.get("n0_hz"), "Hz"),
+        _kv("spans", " + ".join(f"{s:g}" for s in br.spans_m), "m"),
+        _kv("total length", br.total_length_m, "m"),
+        _kv("continuous deck", "yes" if br.continuous else "no"),
+        _kv("fundamental frequency n0", br.n0_hz, "Hz"),
     ]
     if b.get("construction"):
         rows.append(_kv("construction", str(b["construction"])))
@@ -294,25 +257,23 @@ def _bridge_rows(results: Mapping[str, Any]) -> list[dict[str, str]]:
     if b.get("damping") is not None:
         d = b["damping"]
         rows.append(_kv("damping (input)", f"{100 * d:.2f} %" if is_number(d) else str(d)))
-    for i, s in enumerate(b.get("supports") or []):
-        if not isinstance(s, Mapping):
-            continue
-        txt = str(s.get("type", ""))
+    for i, s in enumerate(b.get("supports", [])):
+        txt = str(s["type"])
         extra = []
-        if is_number(s.get("vertical_n_m")):
+        if is_number(s["vertical_n_m"]):
             extra.append(f"k_v = {fmt(s['vertical_n_m'])} N/m")
-        if is_number(s.get("rotational_nm_rad")):
+        if is_number(s["rotational_nm_rad"]):
             extra.append(f"k_θ = {fmt(s['rotational_nm_rad'])} N·m/rad")
         if extra:
             txt += " (" + ", ".join(extra) + ")"
         rows.append(_kv(f"support {i + 1}", txt))
-    line = _get(results, "case", "line", default={}) or {}
+    line = results.case.get("line", {})
     if is_number(line.get("max_line_speed_ms")):
         rows.append(_kv("maximum line speed", f"{3.6 * line['max_line_speed_ms']:.0f}", "km/h"))
     if line.get("track_maintenance"):
         rows.append(_kv("track maintenance", str(line["track_maintenance"])))
-    if is_number(line.get("alpha")):
-        rows.append(_kv("load classification factor α", line["alpha"]))
+    if is_number(line.get("classification_factor")):
+        rows.append(_kv("load classification factor α", line["classification_factor"]))
     return rows
 
 
@@ -324,29 +285,20 @@ def _pct(v: Any) -> str:
     return f"{100 * v:.2f} %" if is_number(v) else fmt(v)
 
 
-def _analysis_rows(
-    results: Mapping[str, Any], model: str, resp: Response | None
-) -> list[dict[str, str]]:
-    a = _get(results, "analysis", model, default={}) or {}
-    damping = a.get("damping") or (resp.damping if resp else {}) or {}
-    info = a.get("info") or (resp.info if resp else {}) or {}
-    mo = _get(results, "modes", model, default={}) or {}
+def _analysis_rows(results: Results, model: str) -> list[dict[str, str]]:
+    a = results.analysis[model]
+    damping, info = a.damping, a.info
+    mo = results.modes.get(model)
+    dz = damping.get("delta_zeta")
     rows = [
         _kv("structural damping ζ", _pct(damping.get("zeta"))),
-        _kv(
-            "additional damping Δζ",
-            _pct(damping.get("delta_zeta"))
-            if is_number(damping.get("delta_zeta")) and damping.get("delta_zeta")
-            else "not applied",
-        ),
+        _kv("additional damping Δζ", _pct(dz) if is_number(dz) and dz else "not applied"),
         _kv("damping used ζ + Δζ", _pct(damping.get("zeta_total"))),
     ]
     if damping.get("source"):
         rows.append(_kv("damping source", str(damping["source"])))
-    if mo.get("cutoff_rule") or is_number(mo.get("cutoff_hz")):
-        rows.append(
-            _kv("frequency cut-off", str(mo.get("cutoff_rule") or fmt(mo.get("cutoff_hz")) + " Hz"))
-        )
+    if mo is not None and (mo.cutoff_rule or is_number(mo.cutoff_hz)):
+        rows.append(_kv("frequency cut-off", mo.cutoff_rule or fmt(mo.cutoff_hz) + " Hz"))
     if info.get("frequency_limit"):
         rows.append(_kv("accelerations frequency-limited by", str(info["frequency_limit"])))
     if info.get("time_step_rule"):
@@ -361,14 +313,12 @@ def _analysis_rows(
     if info.get("n_points"):
         rows.append(_kv("output points along the deck", str(info["n_points"])))
     speeds = info.get("speeds_kmh")
-    if speeds is None and resp is not None and len(resp.envelopes):
-        speeds = sorted(resp.envelopes["speed_kmh"].unique().tolist())
     if speeds:
         sp = np.asarray(speeds, float)
         rows.append(_kv("speed range", f"{sp.min():.1f} – {sp.max():.1f} km/h, {sp.size} speeds"))
-    s = _get(results, "case", "analysis", "speeds", default={}) or {}
-    if is_number(s.get("step_ms")):
-        rows.append(_kv("speed step (input)", f"{3.6 * s['step_ms']:.2f}", "km/h"))
+    step = results.case.get("analysis", {}).get("speeds", {}).get("step_ms")
+    if is_number(step):
+        rows.append(_kv("speed step (input)", f"{3.6 * step:.2f}", "km/h"))
     for key, label in (
         ("static_correction", "static correction"),
         ("load_distribution", "load distribution by rails, sleepers and ballast"),
@@ -378,35 +328,33 @@ def _analysis_rows(
     return rows
 
 
-def _summary_line(results: Mapping[str, Any], responses: Sequence[Response]) -> str:
+def _summary_line(results: Results, responses: Sequence[Response]) -> str:
     """One line under the title: spans, n0, trains and models."""
     parts = []
-    spans = _get(results, "bridge", "spans_m") or _get(results, "case", "bridge", "spans_m")
-    if spans:
-        parts.append("spans " + " + ".join(f"{s:g}" for s in spans) + " m")
-    n0 = _get(results, "bridge", "n0_hz")
-    if is_number(n0):
-        parts.append(f"n0 = {n0:.2f} Hz")
-    trains = _get(results, "case", "analysis", "trains")
+    if results.bridge is not None:
+        parts.append("spans " + " + ".join(f"{s:g}" for s in results.bridge.spans_m) + " m")
+        if is_number(results.bridge.n0_hz):
+            parts.append(f"n0 = {results.bridge.n0_hz:.2f} Hz")
+    trains = results.case.get("analysis", {}).get("trains")
     if trains:
         parts.append("trains: " + ", ".join(str(t) for t in trains))
-    models = [r.model for r in responses] or list((results.get("analysis") or {}).keys())
+    models = [r.model for r in responses] or list(results.analysis)
     if models:
         parts.append("models: " + ", ".join(models))
     return " · ".join(parts)
 
 
-def _mesh(results: Mapping[str, Any], model: str | None = None) -> tuple[float | None, int | None]:
+def _mesh(results: Results, model: str | None = None) -> tuple[float | None, int | None]:
     """(element length [m], number of elements) from ``modes`` or the solver info."""
-    models = [model] if model else list((results.get("modes") or {}).keys())
-    for m in models:
-        mo = _get(results, "modes", m, default={}) or {}
-        info = _get(results, "analysis", m, "info", default={}) or {}
-        el = mo.get("element_length_m")
+    for m in [model] if model else list(results.modes):
+        mo = results.modes.get(m)
+        a = results.analysis.get(m)
+        info = a.info if a is not None else {}
+        el = mo.element_length_m if mo is not None else None
         if not is_number(el):
             el = info.get("element_length_m")
-        n = mo.get("n_elements") or info.get("n_elements")
-        length = _get(results, "bridge", "total_length_m")
+        n = (mo.n_elements if mo is not None else None) or info.get("n_elements")
+        length = results.bridge.total_length_m if results.bridge is not None else None
         if n is None and is_number(el) and is_number(length) and el > 0:
             n = round(length / el)
         if is_number(el) or n:
@@ -414,65 +362,23 @@ def _mesh(results: Mapping[str, Any], model: str | None = None) -> tuple[float |
     return None, None
 
 
-def _find(
-    checks: Sequence[Mapping[str, Any]],
-    prefix: str,
-    model: str | None = None,
-    contains: bool = False,
-) -> Mapping[str, Any] | None:
-    """The finding whose id starts with (or contains) ``prefix``, preferring ``model``'s."""
-    hits = [
-        c
-        for c in checks
-        if (prefix in str(c.get("id", "")) if contains else str(c.get("id", "")).startswith(prefix))
-    ]
-    hits = [c for c in hits if is_number(c.get("limit"))] or hits
-    if model is not None:
-        own = [c for c in hits if _get(c, "governing", "model") == model]
-        if own:
-            return own[0]
-    return hits[0] if hits else None
-
-
 def _limit_from(
-    finding: Mapping[str, Any] | None, scale: float = 1.0, unit: str | None = None
+    finding: Finding | None, scale: float = 1.0, unit: str | None = None
 ) -> Limit | None:
     from eurocheck.report.figures import Limit
 
-    if finding is None or not is_number(finding.get("limit")):
+    if finding is None or not is_number(finding.limit):
         return None
-    u = finding.get("unit", "") if unit is None else unit
-    val = float(finding["limit"]) * scale
-    return Limit(val, f"limit {fmt(val)} {u} ({finding.get('clause', '')})".replace("  ", " "))
+    u = finding.unit if unit is None else unit
+    val = float(finding.limit) * scale
+    return Limit(val, f"limit {fmt(val)} {u} ({finding.clause})".replace("  ", " "))
 
 
-def _phi_pp(results: Mapping[str, Any]) -> float | None:
-    """φ″ (EN 1991-2 Annex C) as the pipeline recorded it, or None."""
-    df = results.get("dynamic_factor") or {}
-    keys = ("phi_double_prime", "phi_pp")
-    for key in keys:
-        if is_number(df.get(key)):
-            return float(df[key])
-    for c in results.get("checks") or []:
-        for key in keys:
-            v = _get(c, "details", key)
-            if is_number(v):
-                return float(v)
-    return None
-
-
-def _dynamic_factor(results: Mapping[str, Any]) -> dict[str, Any] | None:
-    df = results.get("dynamic_factor") or {}
-    value = df.get("value", df.get("phi"))
-    if not df:
-        return None
-    return {
-        "symbol": str(df.get("symbol", "Φ")),
-        "value": float(value) if is_number(value) else None,
-        "L_phi_m": df.get("L_phi_m"),
-        "how": str(df.get("how") or df.get("L_phi_method") or ""),
-        "reduction": str(df.get("reduction") or ""),
-    }
+def _phi_pp(results: Results) -> float | None:
+    """φ″ (EN 1991-2 Annex C) at the maximum line speed, as the Annex C finding records it."""
+    f = results.finding(ANNEX_C_ID)
+    v = f.details.get("phi_double_prime") if f is not None else None
+    return float(v) if is_number(v) else None
 
 
 class _Figures:
@@ -517,13 +423,14 @@ def _train_table(env: pd.DataFrame) -> list[dict[str, str]]:
     return rows
 
 
-def _pick_history(resp: Response, gov: Mapping[str, Any] | None) -> Any:
+def _pick_history(resp: Response, train: str | None, speed_kmh: float | None) -> Any:
+    """The stored time history of ``train`` at ``speed_kmh``, else the one of largest |a|."""
     if not resp.histories:
         return None
-    if gov and gov.get("train") is not None:
+    if train is not None:
         for h in resp.histories:
-            if h.train == gov["train"] and (
-                not is_number(gov.get("speed_kmh")) or abs(h.speed_kmh - gov["speed_kmh"]) < 0.51
+            if h.train == train and (
+                not is_number(speed_kmh) or abs(h.speed_kmh - speed_kmh) < 0.51
             ):
                 return h
     return max(
@@ -532,10 +439,8 @@ def _pick_history(resp: Response, gov: Mapping[str, Any] | None) -> Any:
     )
 
 
-def _model_section(results: Mapping[str, Any], resp: Response, figs: _Figures) -> dict[str, Any]:
-    from eurocheck.report import figures as F
-
-    checks = results.get("checks") or []
+def _model_section(results: Results, resp: Response, figs: _Figures) -> dict[str, Any]:
+    """Section 4.x of one model: its figures, the TTBI and irregularity rows, the train table."""
     model = resp.model
     env = resp.envelopes
     out: dict[str, Any] = {
@@ -547,159 +452,202 @@ def _model_section(results: Mapping[str, Any], resp: Response, figs: _Figures) -
         "train_table": [],
         "has_ttbi": False,
     }
-    acc_f = _find(checks, DECK_ACC_ID, model)
+    if len(env) == 0:
+        out["empty"] = True
+        return out
+    acc_f = results.finding(f"{DECK_ACC_ID}[{model}]")
+    out["figures"] = [
+        *_response_figures(results, resp, acc_f, figs),
+        _enhancement_figure(results, resp, figs),
+        _history_figure(resp, acc_f, figs),
+        _ttbi_figure(results, resp, figs),
+    ]
+    irr = resp.info.get("irregularity")
+    if isinstance(irr, Mapping):
+        out["figures"].append(_irregularity_figure(model, irr, figs))
+    out["irregularity"] = _irregularity_rows(results, model, irr)
+    out["figures"] = [f for f in out["figures"] if f]
+    out["train_table"] = _train_table(env)
+    out["has_ttbi"] = bool(out["train_table"] and "dq" in out["train_table"][0])
+    return out
+
+
+def _response_figures(
+    results: Results, resp: Response, acc_f: Finding | None, figs: _Figures
+) -> list[dict[str, Any] | None]:
+    """Deck acceleration and deflection against speed, and the envelopes along the deck."""
+    from eurocheck.report import figures as F
+
+    model, env = resp.model, resp.envelopes
     acc_limit = _limit_from(acc_f)
-    info = _get(results, "analysis", model, "info", default=None) or resp.info or {}
+    clause = f" and the limit of {acc_f.clause}" if acc_limit and acc_f else ""
+    a = results.analysis.get(model)
+    info = a.info if a is not None else resp.info
     res_kmh = [
         float(r["speed_kmh"])
         for r in info.get("resonant_speeds") or []
         if is_number(r.get("speed_kmh"))
     ]
     gov = None
-    if len(env) and env["deck_acc_max_ms2"].notna().any():
+    if env["deck_acc_max_ms2"].notna().any():
         row = env.loc[env["deck_acc_max_ms2"].idxmax()]
         gov = {
             "train": str(row["train"]),
             "speed_kmh": float(row["speed_kmh"]),
             "value": float(row["deck_acc_max_ms2"]),
         }
-    if len(env) == 0:
-        out["empty"] = True
-        return out
-    trains = env["train"].nunique()
-    out["figures"].append(
+    out = [
         figs.add(
             F.deck_acceleration(env, acc_limit, res_kmh, gov, f"acc-{model}"),
-            f"{model}: peak deck acceleration against speed, {trains} trains (thin lines), envelope (bold)"
-            + (f" and the limit of {acc_f.get('clause')}" if acc_limit and acc_f else "")
+            f"{model}: peak deck acceleration against speed, {env['train'].nunique()} trains "
+            "(thin lines), envelope (bold)"
+            + clause
             + ("; ticks along the top: resonant speeds refined." if res_kmh else "."),
-        )
-    )
-    out["figures"].append(
+        ),
         figs.add(
             F.deflection_phi(env, f"defl-{model}"),
             f"{model}: peak deflection and dynamic increment φ′dyn against speed.",
+        ),
+    ]
+    along = results.envelope_along_deck.get(model)
+    pe = resp.point_envelopes
+    if along is None:
+        return out
+    static = None
+    if pe is not None and pe.static_moment_max_nm is not None and len(pe.static_trains):
+        static = {
+            "deflection_max_m": pe.static_deflection_max_m.max(axis=0),
+            "moment_max_nm": pe.static_moment_max_nm.max(axis=0),
+            "moment_min_nm": pe.static_moment_min_nm.min(axis=0),
+        }
+    spans = (
+        results.bridge.spans_m
+        if results.bridge is not None
+        else [float(along["x_m"][-1]) - float(along["x_m"][0])]
+    )
+    out.append(
+        figs.add(
+            F.deck_envelopes(along, spans, static, acc_limit, f"deck-env-{model}"),
+            f"{model}: envelopes along the deck, at every output point the maximum and "
+            "minimum over all trains and speeds (dynamic; the static crawl values dash-dotted)"
+            + (f", and the acceleration limit of {acc_f.clause}" if acc_limit and acc_f else "")
+            + "; dotted: supports.",
         )
     )
-    along = _get(results, "envelope_along_deck", model, default=None)
-    pe = resp.point_envelopes
-    if along is None and pe is not None:
-        along = pe.along_deck()
-    if along is not None:
-        static = None
-        if pe is not None and pe.static_moment_max_nm is not None and len(pe.static_trains):
-            static = {
-                "deflection_max_m": pe.static_deflection_max_m.max(axis=0),
-                "moment_max_nm": pe.static_moment_max_nm.max(axis=0),
-                "moment_min_nm": pe.static_moment_min_nm.min(axis=0),
-            }
-        spans = _get(results, "bridge", "spans_m", default=None) or [
-            float(along["x_m"][-1]) - float(along["x_m"][0])
-        ]
-        out["figures"].append(
-            figs.add(
-                F.deck_envelopes(along, spans, static, acc_limit, f"deck-env-{model}"),
-                f"{model}: envelopes along the deck, at every output point the maximum and "
-                "minimum over all trains and speeds (dynamic; the static crawl values dash-dotted)"
-                + (
-                    f", and the acceleration limit of {acc_f.get('clause')}"
-                    if acc_limit and acc_f
-                    else ""
-                )
-                + "; dotted: supports.",
-            )
-        )
-    dfac = _dynamic_factor(results)
+    return out
+
+
+def _enhancement_figure(results: Results, resp: Response, figs: _Figures) -> dict[str, Any] | None:
+    """1 + φ′dyn + φ″/2 against Φ, with both routes of eq. (6.15) where the findings give them."""
+    from eurocheck.report import figures as F
+
+    model, env = resp.model, resp.envelopes
+    if "phi_dyn" not in env or not env["phi_dyn"].notna().any():
+        return None
+    dfac = results.dynamic_factor
     big = None
-    sym = dfac["symbol"] if dfac else "Φ"
-    if dfac and dfac["value"] is not None:
-        big = F.Limit(dfac["value"], f"{sym} = {dfac['value']:.3f}", style="-", color=F.LIMIT_COLOR)
+    sym = dfac.symbol if dfac else "Φ"
+    if dfac is not None and is_number(dfac.phi):
+        big = F.Limit(dfac.phi, f"{sym} = {dfac.phi:.3f}", style="-", color=F.LIMIT_COLOR)
     phi_pp = _phi_pp(results)
     effects = []
     for effect, phi_col, stat_col, scale, unit in (
         ("deflection", "phi_dyn", "deck_disp_static_max_m", 1e3, "mm"),
         ("moment", "phi_dyn_moment", "moment_static_max_nm", 1e-6, "MN·m"),
     ):
-        f = _find(checks, f"en1991-2.design-load-effect[{effect}]", model)
-        if (
-            f is None
-            or not is_number(f.get("limit"))
-            or not {phi_col, stat_col} <= set(env.columns)
-        ):
+        f = results.finding(f"en1991-2.design-load-effect[{effect}]")
+        if f is None or not is_number(f.limit) or not {phi_col, stat_col} <= set(env.columns):
             continue
         if not env[stat_col].notna().any():
             continue
         # the dynamic route of eq. (6.15), per (train, speed), as the finding states it
         dyn = (1.0 + env[phi_col] + 0.5 * (phi_pp or 0.0)) * env[stat_col] * scale
-        route = str(_get(f, "details", "static_route_text", default="") or "static route")
+        route = str(f.details.get("static_route_text") or "static route")
         effects.append(
             {
                 "title": "Deflection" if effect == "deflection" else "Sagging moment",
                 "ylabel": f"{effect} [{unit}]",
                 "env": dyn.groupby(env["speed_kmh"]).max().sort_index(),
                 "static": F.Limit(
-                    float(f["limit"]) * scale,
+                    float(f.limit) * scale,
                     "static route: "
                     + route.split(" = ")[0]
-                    + f" = {fmt(float(f['limit']) * scale)} {unit}",
+                    + f" = {fmt(float(f.limit) * scale)} {unit}",
                     style="--",
                     color=F.COLORS["red"],
                 ),
             }
         )
-    if "phi_dyn" in env and env["phi_dyn"].notna().any():
-        out["figures"].append(
-            figs.add(
-                F.enhancement(env, phi_pp, big, f"enh-{model}", effects),
-                f"{model}: dynamic enhancement (1 + φ′dyn + φ″/2) against the dynamic factor "
-                f"{sym} of the static load models (EN 1991-2 6.4.6.5(3))"
-                + (
-                    "; φ″ was not provided, so 1 + φ′dyn is shown."
-                    if phi_pp is None
-                    else f", φ″ = {phi_pp:.3f}"
-                    + ("; load effects of both routes of eq. (6.15)." if effects else ".")
-                ),
-            )
-        )
-    fg = (acc_f or {}).get("governing") if acc_f else None
-    h = _pick_history(resp, fg if fg and fg.get("train") and fg.get("model") == model else gov)
-    if h is not None:
-        title = f"{h.train} at {h.speed_kmh:.1f} km/h, x = {h.location_m:.2f} m"
-        out["figures"].append(
-            figs.add(
-                F.time_history(
-                    h.t_s, h.deck_acc_ms2, h.deck_disp_m, title, acc_limit, f"th-{model}"
-                ),
-                f"{model}: time histories at the governing speed ({title}): {h.quantity}.",
-            )
-        )
-    # TTBI quantities, when present
-    lims: dict[str, list[Any]] = {}
-    wu = _find(checks, "wheel-unloading", model, contains=True)
-    if wu is not None and _limit_from(wu):
-        lims["wheel_unloading_max"] = [_limit_from(wu)]
-    cl = _find(checks, "contact-loss", model, contains=True)
-    if cl is not None and _limit_from(cl, 1e3, "ms"):
-        lims["contact_loss_max_s"] = [_limit_from(cl, 1e3, "ms")]
-    wf = _find(checks, "wheel-force-max", model, contains=True)
-    if wf is not None and _limit_from(wf, 1e-3, "kN"):
-        lims["force"] = [_limit_from(wf, 1e-3, "kN")]
-    cb = next(
-        (
-            f
-            for key in ("comfort-levels", "passenger-comfort", "car-body")
-            if (f := _find(checks, key, model, contains=True)) is not None
+    return figs.add(
+        F.enhancement(env, phi_pp, big, f"enh-{model}", effects),
+        f"{model}: dynamic enhancement (1 + φ′dyn + φ″/2) against the dynamic factor "
+        f"{sym} of the static load models (EN 1991-2 6.4.6.5(3))"
+        + (
+            "; φ″ was not provided, so 1 + φ′dyn is shown."
+            if phi_pp is None
+            else f", φ″ = {phi_pp:.3f}"
+            + ("; load effects of both routes of eq. (6.15)." if effects else ".")
         ),
-        None,
     )
+
+
+def _history_figure(resp: Response, acc_f: Finding | None, figs: _Figures) -> dict[str, Any] | None:
+    """Time histories at the governing case of the deck-acceleration finding (else the largest)."""
+    from eurocheck.report import figures as F
+
+    g = acc_f.governing if acc_f is not None else None
+    if g is not None and g.train and g.model == resp.model:
+        h = _pick_history(resp, g.train, g.speed_kmh)
+    else:
+        env = resp.envelopes
+        row = (
+            env.loc[env["deck_acc_max_ms2"].idxmax()]
+            if env["deck_acc_max_ms2"].notna().any()
+            else None
+        )
+        h = _pick_history(
+            resp,
+            str(row["train"]) if row is not None else None,
+            float(row["speed_kmh"]) if row is not None else None,
+        )
+    if h is None:
+        return None
+    title = f"{h.train} at {h.speed_kmh:.1f} km/h, x = {h.location_m:.2f} m"
+    return figs.add(
+        F.time_history(
+            h.t_s, h.deck_acc_ms2, h.deck_disp_m, title, _limit_from(acc_f), f"th-{resp.model}"
+        ),
+        f"{resp.model}: time histories at the governing speed ({title}): {h.quantity}.",
+    )
+
+
+#: Findings whose limits are drawn on the TTBI panels: envelope column → (id, scale, unit).
+TTBI_LIMITS = {
+    "wheel_unloading_max": ("en14363.wheel-unloading", 1.0, None),
+    "contact_loss_max_s": ("en14363.contact-loss", 1e3, "ms"),
+    "force": ("en14363.wheel-force-max", 1e-3, "kN"),
+}
+COMFORT_ID = "en1990-a2.comfort-levels"
+
+
+def _ttbi_figure(results: Results, resp: Response, figs: _Figures) -> dict[str, Any] | None:
+    """TTBI quantities against speed, when the envelope has them, with the findings' limits."""
+    from eurocheck.report import figures as F
+
+    lims: dict[str, list[Any]] = {}
+    for column, (fid, scale, unit) in TTBI_LIMITS.items():
+        lim = _limit_from(results.finding(fid), scale, unit)
+        if lim is not None:
+            lims[column] = [lim]
+    cb = results.finding(COMFORT_ID)
     if cb is not None:
-        levels = _get(cb, "details", "levels")
+        levels = cb.details.get("levels")
         if isinstance(levels, Mapping) and levels:
             styles = ["-", "--", ":", "-."]
             lims["car_body_acc_max_ms2"] = [
                 F.Limit(
                     float(v),
-                    f"comfort '{k}': {fmt(float(v))} {cb.get('unit', '')}",
+                    f"comfort '{k}': {fmt(float(v))} {cb.unit}",
                     style=styles[i % 4],
                     color=["#1a9850", "#fdae61", "#d73027", "#7f0000"][i % 4],
                 )
@@ -708,25 +656,33 @@ def _model_section(results: Mapping[str, Any], resp: Response, figs: _Figures) -
             ]
         elif _limit_from(cb):
             lims["car_body_acc_max_ms2"] = [_limit_from(cb)]
-    ttbi = F.ttbi_panels(env, lims, f"ttbi-{model}")
-    if ttbi:
-        out["figures"].append(
-            figs.add(
-                ttbi,
-                f"{model}: vehicle–track–bridge interaction results against speed, with the limits of the findings.",
-            )
-        )
-    irr = resp.info.get("irregularity") if isinstance(resp.info, Mapping) else None
+    ttbi = F.ttbi_panels(resp.envelopes, lims, f"ttbi-{resp.model}")
+    if not ttbi:
+        return None
+    return figs.add(
+        ttbi,
+        f"{resp.model}: vehicle–track–bridge interaction results against speed, with the limits of the findings.",
+    )
+
+
+def _irregularity_figure(
+    model: str, irr: Mapping[str, Any], figs: _Figures
+) -> dict[str, Any] | None:
+    from eurocheck.report import figures as F
+
+    svg = F.irregularity(irr, f"irr-{model}")
+    if not svg:
+        return None
+    return figs.add(
+        svg, f"{model}: rail irregularity profile used and its PSD against the target spectrum."
+    )
+
+
+def _irregularity_rows(results: Results, model: str, irr: Any) -> list[dict[str, str]]:
+    """The irregularity profile used and the EN 13848 findings that carry a value."""
+    rows = []
     if isinstance(irr, Mapping):
-        svg = F.irregularity(irr, f"irr-{model}")
-        if svg:
-            out["figures"].append(
-                figs.add(
-                    svg,
-                    f"{model}: rail irregularity profile used and its PSD against the target spectrum.",
-                )
-            )
-        out["irregularity"] = [
+        rows = [
             _kv(label, str(irr[key]))
             for key, label in (
                 ("spectrum", "target spectrum"),
@@ -735,36 +691,25 @@ def _model_section(results: Mapping[str, Any], resp: Response, figs: _Figures) -
             )
             if irr.get(key) is not None
         ]
-    for c in checks:  # EN 13848 classification findings that carry a value
-        if str(c.get("id", "")).startswith("en13848") and c.get("value") is not None:
-            g = _get(c, "governing", "model")
+    for c in results.checks:
+        if c.standard.startswith("EN 13848") and c.value is not None:
+            g = c.governing.model
             if g in (None, model) and (irr is not None or g == model):
-                out["irregularity"].append(
-                    _kv(
-                        f"{c.get('title', c['id'])} ({c.get('clause', '')})",
-                        f"{fmt(c['value'])} {c.get('unit', '')}".strip(),
-                    )
-                )
-    out["figures"] = [f for f in out["figures"] if f]
-    out["train_table"] = _train_table(env)
-    out["has_ttbi"] = bool(out["train_table"] and "dq" in out["train_table"][0])
-    return out
+                rows.append(_kv(f"{c.title} ({c.clause})", f"{fmt(c.value)} {c.unit}".strip()))
+    return rows
 
 
 def _mode_groups(
-    results: Mapping[str, Any], responses: Sequence[Response], figs: _Figures
+    results: Results, responses: Sequence[Response], figs: _Figures
 ) -> list[dict[str, Any]]:
+    """The modes table and figure, one per group of models with the same modes."""
     from eurocheck.report import figures as F
 
     groups: list[dict[str, Any]] = []
     by_model = {r.model: r for r in responses}
-    models = list(dict.fromkeys([*(results.get("modes") or {}).keys(), *by_model.keys()]))
-    for model in models:
-        mo = _get(results, "modes", model, default=None) or {}
+    for model, mo in results.modes.items():
         resp = by_model.get(model)
-        f = mo.get("frequency_hz") or (resp.modes.frequencies_hz.tolist() if resp else [])
-        mm = mo.get("modal_mass_kg") or (resp.modes.modal_masses_kg.tolist() if resp else [])
-        cutoff = mo.get("cutoff_hz", resp.modes.cutoff_hz if resp else None)
+        f, mm, cutoff = mo.frequency_hz, mo.modal_mass_kg, mo.cutoff_hz
         key = (tuple(round(float(v), 6) for v in f), tuple(round(float(v), 1) for v in mm))
         for g in groups:
             if g["key"] == key:
@@ -800,7 +745,7 @@ def _mode_groups(
                     "models": [model],
                     "rows": rows,
                     "cutoff": cutoff,
-                    "cutoff_rule": mo.get("cutoff_rule", ""),
+                    "cutoff_rule": mo.cutoff_rule,
                     "figure": fig,
                 }
             )
@@ -814,33 +759,24 @@ def _fixed(v: Any, digits: int, scale: float = 1.0) -> str:
     return f"{round(float(v) * scale, digits) + 0.0:.{digits}f}"
 
 
-def _static_rows(results: Mapping[str, Any]) -> list[dict[str, str]]:
-    rows = []
-    for name, s in (results.get("static") or {}).items():
-        if not isinstance(s, Mapping):
-            continue
-        d = _as_list(s.get("deflection_max_m") or [])
-        loc = _as_list(s.get("deflection_location_m") or [])
-        rows.append(
-            {
-                "name": str(name),
-                "defl": ", ".join(_fixed(v, 2, 1e3) for v in d),
-                "loc": ", ".join(_fixed(v, 2) for v in loc),
-                "mmax": _fixed(s.get("moment_max_nm"), 2, 1e-6),
-                "mmin": _fixed(s.get("moment_min_nm"), 2, 1e-6),
-                "v": _fixed(s.get("shear_max_n"), 0, 1e-3),
-                "rot": fmt(s.get("end_rotation_max_rad")),
-                "notes": str(s.get("notes") or ""),
-            }
-        )
-    return rows
-
-
-def _versions(results: Mapping[str, Any]) -> list[dict[str, str]]:
-    rows = [
-        {"name": k, "version": str(v), "role": "analysis"}
-        for k, v in (results.get("software") or {}).items()
+def _static_rows(results: Results) -> list[dict[str, str]]:
+    return [
+        {
+            "name": str(name),
+            "defl": ", ".join(_fixed(v, 2, 1e3) for v in s.deflection_max_m),
+            "loc": ", ".join(_fixed(v, 2) for v in s.deflection_location_m),
+            "mmax": _fixed(s.moment_max_nm, 2, 1e-6),
+            "mmin": _fixed(s.moment_min_nm, 2, 1e-6),
+            "v": _fixed(s.shear_max_n, 0, 1e-3),
+            "rot": fmt(s.end_rotation_max_rad),
+            "notes": s.notes,
+        }
+        for name, s in results.static.items()
     ]
+
+
+def _versions(results: Results) -> list[dict[str, str]]:
+    rows = [{"name": k, "version": str(v), "role": "analysis"} for k, v in results.software.items()]
     have = {r["name"].lower() for r in rows}
     for pkg in ("jinja2", "matplotlib", "weasyprint", "pydyf"):
         if pkg in have:
@@ -852,37 +788,83 @@ def _versions(results: Mapping[str, Any]) -> list[dict[str, str]]:
     return rows
 
 
-def build_context(results: Mapping[str, Any], responses: Sequence[Response]) -> dict[str, Any]:
+def build_context(results: Results, responses: Sequence[Response]) -> dict[str, Any]:
     """Everything the template prints, as plain strings/lists (figures as SVG text).
 
     Parameters
     ----------
     results
-        The dict written to ``results.json``.
+        The results document (what is written to ``results.json``).
     responses
         The responses of the models that ran (for the curves, modes and time histories).
     """
+    iso, date = _date(results)
+    findings = _finding_rows(results.checks)
+    counts = {s: sum(1 for c in results.checks if c.status == s) for s in STATUS_ORDER}
+    verdict = results.verdict
+    name = results.name or "Unnamed case"
+    figures = _figures(results, responses)
+    dfac = results.dynamic_factor
+    phi_pp = _phi_pp(results)
+    rules = _rule_rows(results.rules)
+    return {
+        "title": f"{name}: dynamic analysis report",
+        "name": name,
+        "project": "",  # results.json has no project field (yet)
+        "iso_date": iso,
+        "date": date,
+        "version": results.eurocheck_version,
+        "case_file": results.case_file,
+        "case_sha": results.case_sha256,
+        "rules_sha": results.ruleset_sha256,
+        "verdict": verdict,
+        "verdict_text": VERDICT_TEXT.get(verdict, verdict.upper()),
+        "failed": [f for f in findings if f["status"] == "fail"][:6],
+        "description": results.description,
+        "summary_line": _summary_line(results, responses),
+        "counts": counts,
+        "findings": findings,
+        "inputs": _input_rows(results),
+        "rules": rules,
+        "rules_to_confirm": [r for r in rules if r["to_confirm"] and (r["vals"] or r["formula"])],
+        "overlays": list(results.overlays),
+        "bridge_rows": _bridge_rows(results),
+        **figures,
+        "analysis": [
+            {"name": m, "rows": _analysis_rows(results, m), "resonant": _resonant_rows(a.info)}
+            for m, a in results.analysis.items()
+        ],
+        "static_rows": _static_rows(results),
+        "dynamic_factor": {
+            "symbol": dfac.symbol,
+            "value": fmt(dfac.phi, 4),
+            "L_phi": fmt(dfac.L_phi_m),
+            "how": "; ".join(x for x in (dfac.L_phi_method, dfac.reduction) if x),
+        }
+        if dfac is not None
+        else None,
+        "phi_pp": fmt(phi_pp, 3) if phi_pp is not None else None,
+        "warnings": [str(w) for w in results.warnings],
+        "software": _versions(results),
+        "trains": list(
+            dict.fromkeys(str(t) for r in responses for t in r.envelopes["train"].unique())
+        ),
+    }
+
+
+def _figures(results: Results, responses: Sequence[Response]) -> dict[str, Any]:
+    """The numbered figures, in document order: sketch, modes, each model, comparison."""
     from eurocheck.report import figures as F
 
-    iso, date = _date(results)
-    checks = results.get("checks") or []
-    findings = _finding_rows(checks)
-    counts = {s: sum(1 for c in checks if c.get("status") == s) for s in STATUS_ORDER}
-    verdict = str(results.get("verdict", "incomplete"))
-    name = str(results.get("name") or _get(results, "case", "name", default="") or "Unnamed case")
-    project = results.get("project") or _get(results, "case", "project", default="")
     figs = _Figures()
     with F.style_context():
-        spans = (
-            _get(results, "bridge", "spans_m") or _get(results, "case", "bridge", "spans_m") or []
-        )
-        el, n_el = _mesh(results)
         sketch = None
-        if spans:
+        if results.bridge is not None:
+            el, n_el = _mesh(results)
             sketch = figs.add(
                 F.bridge_sketch(
-                    spans,
-                    _get(results, "case", "bridge", "supports"),
+                    results.bridge.spans_m,
+                    results.case.get("bridge", {}).get("supports"),
                     el,
                     n_el,
                 ),
@@ -893,82 +875,33 @@ def build_context(results: Mapping[str, Any], responses: Sequence[Response]) -> 
         comparison = None
         nonempty = {r.model: r.envelopes for r in responses if len(r.envelopes)}
         if len(nonempty) > 1:
+            first = results.finding(f"{DECK_ACC_ID}[{next(iter(nonempty))}]")
             comparison = figs.add(
-                F.model_comparison(nonempty, _limit_from(_find(checks, DECK_ACC_ID)), "compare"),
+                F.model_comparison(nonempty, _limit_from(first), "compare"),
                 "Comparison of the models: peak deck acceleration and deflection, each the envelope over all trains.",
             )
-    by_model = {r.model: r for r in responses}
-    analysis = [
-        {
-            "name": m,
-            "rows": _analysis_rows(results, m, by_model.get(m)),
-            "resonant": _chunks(
-                [
-                    {
-                        "speed": fmt_fixed(r.get("speed_kmh")),
-                        "f": _fixed(r.get("frequency_hz"), 2),
-                        "d": fmt(r.get("spacing_m")),
-                        "i": r.get("i", ""),
-                    }
-                    for r in (
-                        _get(results, "analysis", m, "info", "resonant_speeds")
-                        or (by_model[m].info.get("resonant_speeds") if m in by_model else None)
-                        or []
-                    )
-                ],
-                RESONANT_PER_ROW,
-            ),
-        }
-        for m in dict.fromkeys([*(results.get("analysis") or {}).keys(), *by_model.keys()])
-    ]
-    dfac = _dynamic_factor(results)
-    rules = _rule_rows(results.get("rules") or [])
-    title = f"{name}: dynamic analysis report"
     return {
-        "title": title,
-        "name": name,
-        "project": project,
-        "iso_date": iso,
-        "date": date,
-        "version": results.get("eurocheck_version", ""),
-        "case_file": results.get("case_file", ""),
-        "case_sha": results.get("case_sha256", ""),
-        "rules_sha": results.get("ruleset_sha256", ""),
-        "verdict": verdict,
-        "verdict_text": VERDICT_TEXT.get(verdict, verdict.upper()),
-        "failed": [f for f in findings if f["status"] == "fail"][:6],
-        "description": str(results.get("description") or ""),
-        "summary_line": _summary_line(results, responses),
-        "counts": counts,
-        "findings": findings,
-        "inputs": _input_rows(results),
-        "rules": rules,
-        "rules_to_confirm": [r for r in rules if r["to_confirm"] and (r["vals"] or r["formula"])],
-        "overlays": results.get("overlays") or [],
-        "bridge_rows": _bridge_rows(results),
         "sketch": sketch,
         "mode_groups": mode_groups,
-        "analysis": analysis,
-        "static_rows": _static_rows(results),
-        "dynamic_factor": {
-            "symbol": dfac["symbol"],
-            "value": fmt(dfac["value"], 4),
-            "L_phi": fmt(dfac["L_phi_m"]),
-            "how": "; ".join(x for x in (dfac["how"], dfac["reduction"]) if x),
-        }
-        if dfac
-        else None,
-        "phi_pp": fmt(_phi_pp(results), 3) if _phi_pp(results) is not None else None,
         "models": models,
         "comparison": comparison,
-        "warnings": [str(w) for w in results.get("warnings") or []],
-        "software": _versions(results),
-        "trains": list(
-            dict.fromkeys(str(t) for r in responses for t in r.envelopes["train"].unique())
-        )
-        if responses
-        else [],
     }
+
+
+def _resonant_rows(info: Mapping[str, Any]) -> list[list[Any]]:
+    """The resonant speeds of eq. (6.9) the solver refined, a few per table row."""
+    return _chunks(
+        [
+            {
+                "speed": fmt_fixed(r.get("speed_kmh")),
+                "f": _fixed(r.get("frequency_hz"), 2),
+                "d": fmt(r.get("spacing_m")),
+                "i": r.get("i", ""),
+            }
+            for r in info.get("resonant_speeds") or []
+        ],
+        RESONANT_PER_ROW,
+    )
 
 
 def _env() -> Any:
@@ -985,7 +918,7 @@ def _env() -> Any:
     return env
 
 
-def render_html(results: Mapping[str, Any], responses: Sequence[Response]) -> str:
+def render_html(results: Results, responses: Sequence[Response]) -> str:
     """The standalone report HTML (CSS and SVG figures inline)."""
     import markupsafe
 
@@ -1042,7 +975,7 @@ def _no_weasyprint(name: str, exc: BaseException) -> str:
 
 
 def write_report(
-    results: dict[str, Any],
+    results: Results,
     responses: Sequence[Response],
     out_dir: Path,
     formats: Sequence[str] = ("pdf", "html"),
@@ -1052,7 +985,7 @@ def write_report(
     Parameters
     ----------
     results
-        The dict written to ``results.json`` (schema in the report module's docs).
+        The results document of the run (:class:`~eurocheck.results.Results`).
     responses
         The :class:`~eurocheck.response.Response` of each model that ran.
     out_dir

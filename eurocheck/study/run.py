@@ -78,7 +78,7 @@ def run_cell(task: CellTask) -> list[dict]:
             return error_rows(task.sha, task.models, str(exc))
         except Exception as exc:  # a bug or the environment: recorded, the others go on
             return error_rows(task.sha, task.models, f"{type(exc).__name__}: {exc}")
-        return cell_rows(task.sha, run.results.to_json_dict(), run.envelopes)
+        return cell_rows(task.sha, run.results_json, run.envelopes)
 
 
 @dataclass

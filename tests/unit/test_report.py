@@ -1,8 +1,9 @@
 """The rendered report: PDF text, page count, determinism, HTML structure, page images.
 
-The reports are rendered once per module (PDF rendering is slow) from the synthetic cases of
-``tests/fixtures/report_case.py``: a 20 m simply supported span with the ten HSLM-A trains
-(one model) and a two-span deck with three models, real trains and a failing check.
+The reports are rendered once per module (PDF rendering is slow) from the small real cases of
+``tests/fixtures/report_case.py`` (run once per session through the pipeline): the 20 m simply
+supported example with three HSLM-A trains (one model), and a two-span deck with two models, a
+real train both ways, an annex overlay, a warning and failing checks.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ pytest.importorskip("weasyprint")
 
 from eurocheck.report import write_report  # noqa: E402
 from eurocheck.report.render import STATUS_TEXT, VERDICT_TEXT, finding_display  # noqa: E402
+from eurocheck.results import InputRow, Results  # noqa: E402
 from tests.fixtures.pdf_pages import page_ink, render_pages  # noqa: E402
 from tests.fixtures.report_case import multi_case, simple_case  # noqa: E402
 
@@ -70,24 +72,24 @@ def test_writes_html_and_pdf_only(simple: SimpleNamespace) -> None:
 def test_cover_has_verdict_name_version_and_hashes(report: SimpleNamespace) -> None:
     r = report.results
     first = _squash(report.pages[0])
-    assert _squash(VERDICT_TEXT[r["verdict"]]) in first
-    assert _squash(r["name"]) in first
-    assert "eurocheck" + r["eurocheck_version"] in first
-    assert r["case_sha256"] in first and r["ruleset_sha256"] in first
+    assert _squash(VERDICT_TEXT[r.verdict]) in first
+    assert _squash(r.name) in first
+    assert "eurocheck" + r.eurocheck_version in first
+    assert r.case_sha256 in first and r.ruleset_sha256 in first
     assert "13December2026" in first  # the date of ``generated``
 
 
 def test_every_finding_is_in_the_summary(report: SimpleNamespace) -> None:
     text = _squash("\n".join(report.pages))
     summary = text[text.index("1Summaryoffindings") : text.index("2Input")]
-    for c in report.results["checks"]:
-        assert _squash(c["clause"]) in summary, c["id"]
-        assert _squash(STATUS_TEXT[c["status"]]) in summary, c["id"]
-        if c["value"] is not None:
+    for c in report.results.checks:
+        assert _squash(c.clause) in summary, c.id
+        assert _squash(STATUS_TEXT[c.status]) in summary, c.id
+        if c.value is not None:
             shown = finding_display(c)
-            assert _squash(shown["value"]) in summary, (c["id"], shown)
-        if c["status"] in ("not-assessed", "not-applicable"):
-            assert _squash(c["reason"]) in summary, c["id"]
+            assert _squash(shown["value"]) in summary, (c.id, shown)
+        if c.status in ("not-assessed", "not-applicable"):
+            assert _squash(c.reason) in summary, c.id
 
 
 def test_failed_checks_come_first(multi: SimpleNamespace) -> None:
@@ -105,7 +107,7 @@ def test_page_numbers_and_running_header(multi: SimpleNamespace) -> None:
     n = len(multi.pages)
     for i, page in enumerate(multi.pages[1:], start=2):
         assert f"Page {i} of {n}" in page
-        assert multi.results["name"] in page
+        assert multi.results.name in page
     assert "Page 1 of" in multi.pages[0]
 
 
@@ -120,19 +122,19 @@ def test_sections_and_models(multi: SimpleNamespace) -> None:
         "AppendixCSoftware",
     ):
         assert heading in text
-    for model in ("moving-force", "moving-force+dz", "ttbi"):
+    for model in ("moving-force", "moving-force+additional-damping"):
         assert _squash(f"Model: {model}") in text
     assert "Comparisonofthemodels" in text
-    assert "ICE3(reversed)" in text
-    assert _squash("rules/annexes/example.yaml") in text
-    assert _squash(multi.results["warnings"][0]) in text
+    assert "TalgoAV(reversed)" in text
+    assert _squash("rules/annexes/example-na.yaml") in text
+    assert _squash(multi.results.warnings[0]) in text
 
 
 def test_pdf_metadata_dates_are_the_run_date(simple: SimpleNamespace) -> None:
     meta = simple.reader.metadata
     assert meta["/CreationDate"] == "D:20261213070000+00'00"
     assert meta["/ModDate"] == "D:20261213070000+00'00"
-    assert meta["/Title"].startswith(simple.results["name"])
+    assert meta["/Title"].startswith(simple.results.name)
 
 
 def test_same_case_gives_the_same_files(simple: SimpleNamespace, tmp_path: Path) -> None:
@@ -322,11 +324,8 @@ def test_cover_and_results_pages_are_not_blank(simple: SimpleNamespace, tmp_path
 
 def test_long_tables_repeat_their_header(tmp_path: Path) -> None:
     """A case echo longer than a page: the header row is printed again on the next page."""
-    rows = [
-        {"key": f"bridge.value_{i}", "written": f"{i} m", "used": f"{i}.0", "unit": "m", "line": i}
-        for i in range(140)
-    ]
-    results = {"name": "Long input", "verdict": "incomplete", "checks": [], "case_input": rows}
+    rows = [InputRow(f"bridge.value_{i}", f"{i} m", f"{i}.0", "m", i, "case") for i in range(140)]
+    results = Results(name="Long input", verdict="incomplete", case_input=rows)
     write_report(results, [], tmp_path, formats=("pdf",))
     pages = [p.extract_text() for p in pypdf.PdfReader(tmp_path / "report.pdf").pages]
     with_header = [i for i, t in enumerate(pages) if "As used (SI)" in t and "bridge.value_" in t]

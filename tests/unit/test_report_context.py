@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import copy
+import dataclasses
 import math
 import subprocess
 import sys
@@ -10,10 +10,12 @@ from pathlib import Path
 
 import pytest
 
+from eurocheck.checks.finding import Finding
 from eurocheck.report import ReportError, build_context, render_html, write_report
 from eurocheck.report import figures as F
-from eurocheck.report.render import _finding_rows, finding_display
+from eurocheck.report.render import ANNEX_C_ID, DECK_ACC_ID, _finding_rows, finding_display
 from eurocheck.report.style import fmt
+from eurocheck.results import Results
 from tests.fixtures.report_case import multi_case, simple_case
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -96,7 +98,7 @@ def test_report_error_is_a_runtime_error() -> None:
 
 def test_findings_failed_first_and_reasons_kept() -> None:
     res, _ = multi_case()
-    rows = _finding_rows(res["checks"])
+    rows = _finding_rows(res.checks)
     statuses = [f["status"] for f in rows]
     assert statuses[0] == "fail"
     assert statuses.index("not-assessed") < statuses.index("pass")
@@ -110,9 +112,9 @@ def test_deck_acceleration_limit_line_comes_from_the_finding(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     res, resp = simple_case()
-    res = copy.deepcopy(res)
-    acc = next(c for c in res["checks"] if c["id"].startswith("en1990-a2.deck-acceleration"))
-    acc["limit"] = 4.2
+    acc_id = f"{DECK_ACC_ID}[moving-force]"
+    acc = dataclasses.replace(res.finding(acc_id), limit=4.2)
+    res = dataclasses.replace(res, checks=[acc if c.id == acc_id else c for c in res.checks])
     seen = []
     real = F.deck_acceleration
 
@@ -123,27 +125,32 @@ def test_deck_acceleration_limit_line_comes_from_the_finding(
     monkeypatch.setattr(F, "deck_acceleration", spy)
     build_context(res, resp)
     assert [lim.value for lim in seen] == [4.2]
-    assert acc["clause"] in seen[0].label
+    assert acc.clause in seen[0].label
 
 
 def test_minimal_results_render() -> None:
     """No static, no modes, no responses, no checks: the report still renders and says so."""
-    html = render_html({"name": "Bare", "verdict": "incomplete"}, [])
+    html = render_html(Results(name="Bare", verdict="incomplete"), [])
     assert "No checks were evaluated." in html
     assert "No warnings were raised during the run." in html
     assert "Bare" in html
 
 
 def test_missing_optional_pieces_render() -> None:
-    """No histories, no static effects, no φ″, no design-load-effect findings, reversed trains."""
+    """No histories, no static effects, no Φ, no φ″ (no Annex C finding), no design-load-effect
+    findings, reversed trains."""
     res, resp = multi_case()
-    res = copy.deepcopy(res)
     for r in resp:
         r.histories = []
-        r.info.pop("irregularity", None)
-    res.pop("static")
-    res.pop("dynamic_factor")
-    res["checks"] = [c for c in res["checks"] if "design-load-effect" not in c["id"]]
+    res = dataclasses.replace(
+        res,
+        static={},
+        dynamic_factor=None,
+        checks=[
+            c for c in res.checks if not c.id.startswith("en1991-2.design-load-effect[")
+            and c.id != ANNEX_C_ID
+        ],
+    )  # fmt: skip
     html = render_html(res, resp)
     assert "time histories" not in html
     assert "φ″ was not provided" in html
@@ -162,9 +169,11 @@ def test_empty_envelope_model_renders() -> None:
 
 
 def test_figures_are_svg_with_text_as_paths_and_fixed_ids() -> None:
+    """Sketch, modes, then per model: acceleration, deflection, along the deck, enhancement
+    and time histories."""
     res, resp = simple_case()
     a = render_html(res, resp)
-    assert a.count('class="fig"') == 6
+    assert a.count('class="fig"') == 7
     assert "<text" not in a and "font-family" not in a.split("<svg", 1)[1]
 
 
@@ -186,33 +195,17 @@ def test_write_report_ignores_unknown_formats(tmp_path: Path) -> None:
     ],
 )
 def test_findings_print_in_display_units(value, limit, unit, shown) -> None:  # type: ignore[no-untyped-def]
-    d = finding_display({"value": value, "limit": limit, "unit": unit})
+    f = Finding("x", "EN", "1", "t", "info", value=value, limit=limit, unit=unit)
+    d = finding_display(f)
     assert (d["value"], d["limit"], d["unit"]) == shown
 
 
 def test_envelopes_along_the_deck_figure() -> None:
-    """A response with per-point envelopes gets the along-the-deck figure in its section."""
-    import numpy as np
-
-    from eurocheck.response import PointEnvelopes
-
+    """The along-the-deck figure is drawn from ``envelope_along_deck`` of the results: with it the
+    model's section has the figure, without it the figure (and only it) is gone."""
     res, resp = simple_case()
-    n = len(resp[0].envelopes)
-    x = np.linspace(0.0, 20.0, 41)
-    shape = np.sin(np.pi * x / 20.0)[None, :] * np.ones((n, 1))
-    resp[0].point_envelopes = PointEnvelopes(
-        x_m=x,
-        deflection_max_m=0.01 * shape,
-        deflection_min_m=-0.002 * shape,
-        acc_absmax_ms2=3.0 * shape,
-        moment_max_nm=5e6 * shape,
-        moment_min_nm=-1e6 * shape,
-        shear_absmax_n=1e6 * (1.0 - shape),
-        static_trains=["HSLM-A1"],
-        static_deflection_max_m=0.005 * shape[:1],
-        static_moment_max_nm=3e6 * shape[:1],
-        static_moment_min_nm=0.0 * shape[:1],
-    )
     html = render_html(res, resp)
-    assert html.count('class="fig"') == 7
     assert "moving-force: envelopes along the deck" in html
+    bare = render_html(dataclasses.replace(res, envelope_along_deck={}), simple_case()[1])
+    assert "moving-force: envelopes along the deck" not in bare
+    assert bare.count('class="fig"') == html.count('class="fig"') - 1

@@ -44,18 +44,18 @@ def example(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFac
 
 
 def test_verdict_on_the_cover(example: SimpleNamespace) -> None:
-    assert _squash(VERDICT_TEXT[example.results["verdict"]]) in _squash(example.pages[0])
+    assert _squash(VERDICT_TEXT[example.results.verdict]) in _squash(example.pages[0])
 
 
 def test_every_finding_in_the_summary(example: SimpleNamespace) -> None:
     text = _squash("\n".join(example.pages))
     summary = text[text.index("1Summaryoffindings") : text.index("2Input")]
-    for c in example.results["checks"]:
-        assert _squash(c["clause"]) in summary, c["id"]
-        assert _squash(STATUS_TEXT[c["status"]]) in summary, c["id"]
-        if c.get("value") is not None:
+    for c in example.results.checks:
+        assert _squash(c.clause) in summary, c.id
+        assert _squash(STATUS_TEXT[c.status]) in summary, c.id
+        if c.value is not None:
             shown = finding_display(c)
-            assert _squash(shown["value"]) in summary, (c["id"], shown)
+            assert _squash(shown["value"]) in summary, (c.id, shown)
 
 
 def test_page_count_and_one_results_section_per_model(example: SimpleNamespace) -> None:
@@ -77,7 +77,7 @@ def test_cover_and_first_results_page_have_ink(example: SimpleNamespace, tmp_pat
 def test_envelopes_along_the_deck(example: SimpleNamespace) -> None:
     """results.json has, per model and for LM71, one value per deck point of every quantity,
     consistent with the envelope table; the report has the figure in each model's section."""
-    along = example.results["envelope_along_deck"]
+    along = example.results.envelope_along_deck
     text = _squash("\n".join(example.pages))
     for r in example.responses:
         n_p = r.info["n_points"]
@@ -97,8 +97,8 @@ def test_envelopes_along_the_deck(example: SimpleNamespace) -> None:
         assert min(e["moment_min_nm"]) == r.envelopes.moment_min_nm.min()
         assert _squash(f"{r.model}: envelopes along the deck") in text
     lm71 = along["LM71"]
-    static = example.results["static"]["LM71"]
+    static = example.results.static["LM71"]
     assert len(lm71["x_m"]) == len(along[example.responses[0].model]["x_m"])
-    assert max(lm71["moment_max_nm"]) == pytest.approx(static["moment_max_nm"], rel=1e-9)
-    assert max(lm71["shear_max_n"]) == pytest.approx(static["shear_max_n"], rel=1e-9)
-    assert max(lm71["deflection_max_m"]) == pytest.approx(max(static["deflection_max_m"]), rel=1e-9)
+    assert max(lm71["moment_max_nm"]) == pytest.approx(static.moment_max_nm, rel=1e-9)
+    assert max(lm71["shear_max_n"]) == pytest.approx(static.shear_max_n, rel=1e-9)
+    assert max(lm71["deflection_max_m"]) == pytest.approx(max(static.deflection_max_m), rel=1e-9)
