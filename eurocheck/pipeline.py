@@ -280,7 +280,7 @@ def _run(
         figure_a23_table=_figure_a23(case),
     )
     findings = checks.evaluate_checks(context, responses, rs)
-    done = _Analysed(beam, il, responses, static, context, findings)
+    done = _Analysed(il, responses, static, context, findings)
     return Run(case, path, rs, responses, _results(case, path, data, rs, done))
 
 
@@ -420,7 +420,6 @@ def _software() -> dict[str, str]:
 class _Analysed:
     """What the analysis steps of :func:`_run` produced, for :func:`_results`."""
 
-    beam: BeamModel
     il: InfluenceLines
     responses: Sequence[Response]
     static: dict[str, StaticEffects]
@@ -464,8 +463,8 @@ def _along_deck(
 def _results(case: Case, path: Path, data: bytes, rs: RuleSet, done: _Analysed) -> Results:
     """The typed results document of the run (``warnings`` are added by :func:`run_case`)."""
     b = case.bridge
-    # The mesh fields were always null: BeamModel has ``x_m``, not ``x``. Kept null so that
-    # results.json stays as it was; filling them is a separate, visible change.
+    # modes[model].element_length_m / n_elements have always been null (the old code looked for
+    # a ``beam.x`` that BeamModel does not have); kept null so results.json is unchanged.
     modes = {r.model: ModeSummary.from_modes(r.modes) for r in done.responses}
     return Results(
         eurocheck_version=__version__,

@@ -1,8 +1,9 @@
 """Render the design report: Results + Responses → context → HTML (jinja2) → PDF.
 
 The report only renders what the pipeline computed: it reads the typed
-:class:`~eurocheck.results.Results` (the document written to ``results.json``) and the :class:`~eurocheck.response.Response` objects for the curves, and it
-never evaluates a criterion. Limits drawn on the figures come from the findings.
+:class:`~eurocheck.results.Results` (the document written to ``results.json``) and the
+:class:`~eurocheck.response.Response` objects for the curves, and it never evaluates a
+criterion. Limits drawn on the figures come from the findings, looked up by their exact ids.
 
 Heavy dependencies are imported lazily: matplotlib only when a report is rendered (HTML or PDF),
 WeasyPrint only when a PDF is asked for, so a headless worker without fonts or Pango still

@@ -86,7 +86,7 @@ def cell_rows(sha: str, results: dict[str, Any], envelopes: pd.DataFrame) -> lis
     sha
         SHA-256 of the cell's case text.
     results
-        The ``results.json`` dictionary of the run (:attr:`eurocheck.pipeline.Run.results`).
+        The ``results.json`` dictionary of the run (:attr:`eurocheck.pipeline.Run.results_json`).
     envelopes
         The envelope rows of the run (:attr:`eurocheck.pipeline.Run.envelopes`), SI units.
     """
