@@ -1,8 +1,9 @@
 """The rendered report: PDF text, page count, determinism, HTML structure, page images.
 
-The reports are rendered once per module (PDF rendering is slow) from the synthetic cases of
-``tests/fixtures/report_case.py``: a 20 m simply supported span with the ten HSLM-A trains
-(one model) and a two-span deck with three models, real trains and a failing check.
+The reports are rendered once per module (PDF rendering is slow) from the small real cases of
+``tests/fixtures/report_case.py`` (run once per session through the pipeline): the 20 m simply
+supported example with three HSLM-A trains (one model), and a two-span deck with two models, a
+real train both ways, an annex overlay, a warning and failing checks.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ pytest.importorskip("weasyprint")
 
 from eurocheck.report import write_report  # noqa: E402
 from eurocheck.report.render import STATUS_TEXT, VERDICT_TEXT, finding_display  # noqa: E402
+from eurocheck.results import InputRow, Results  # noqa: E402
 from tests.fixtures.pdf_pages import page_ink, render_pages  # noqa: E402
 from tests.fixtures.report_case import multi_case, simple_case  # noqa: E402
 
@@ -70,24 +72,24 @@ def test_writes_html_and_pdf_only(simple: SimpleNamespace) -> None:
 def test_cover_has_verdict_name_version_and_hashes(report: SimpleNamespace) -> None:
     r = report.results
     first = _squash(report.pages[0])
-    assert _squash(VERDICT_TEXT[r["verdict"]]) in first
-    assert _squash(r["name"]) in first
-    assert "eurocheck" + r["eurocheck_version"] in first
-    assert r["case_sha256"] in first and r["ruleset_sha256"] in first
+    assert _squash(VERDICT_TEXT[r.verdict]) in first
+    assert _squash(r.name) in first
+    assert "eurocheck" + r.eurocheck_version in first
+    assert r.case_sha256 in first and r.ruleset_sha256 in first
     assert "13December2026" in first  # the date of ``generated``
 
 
 def test_every_finding_is_in_the_summary(report: SimpleNamespace) -> None:
     text = _squash("\n".join(report.pages))
     summary = text[text.index("1Summaryoffindings") : text.index("2Input")]
-    for c in report.results["checks"]:
-        assert _squash(c["clause"]) in summary, c["id"]
-        assert _squash(STATUS_TEXT[c["status"]]) in summary, c["id"]
-        if c["value"] is not None:
+    for c in report.results.checks:
+        assert _squash(c.clause) in summary, c.id
+        assert _squash(STATUS_TEXT[c.status]) in summary, c.id
+        if c.value is not None:
             shown = finding_display(c)
-            assert _squash(shown["value"]) in summary, (c["id"], shown)
-        if c["status"] in ("not-assessed", "not-applicable"):
-            assert _squash(c["reason"]) in summary, c["id"]
+            assert _squash(shown["value"]) in summary, (c.id, shown)
+        if c.status in ("not-assessed", "not-applicable"):
+            assert _squash(c.reason) in summary, c.id
 
 
 def test_failed_checks_come_first(multi: SimpleNamespace) -> None:
@@ -97,15 +99,16 @@ def test_failed_checks_come_first(multi: SimpleNamespace) -> None:
 
 
 def test_page_count(simple: SimpleNamespace, multi: SimpleNamespace) -> None:
-    assert 6 <= len(simple.pages) <= 14
-    assert 12 <= len(multi.pages) <= 28
+    # real runs (16 and 21 pages): every finding (23 and 28) and the 41 rules in effect
+    assert 12 <= len(simple.pages) <= 20
+    assert 16 <= len(multi.pages) <= 26
 
 
 def test_page_numbers_and_running_header(multi: SimpleNamespace) -> None:
     n = len(multi.pages)
     for i, page in enumerate(multi.pages[1:], start=2):
         assert f"Page {i} of {n}" in page
-        assert multi.results["name"] in page
+        assert multi.results.name in page
     assert "Page 1 of" in multi.pages[0]
 
 
@@ -120,19 +123,19 @@ def test_sections_and_models(multi: SimpleNamespace) -> None:
         "AppendixCSoftware",
     ):
         assert heading in text
-    for model in ("moving-force", "moving-force+dz", "ttbi"):
+    for model in ("moving-force", "moving-force+additional-damping"):
         assert _squash(f"Model: {model}") in text
     assert "Comparisonofthemodels" in text
-    assert "ICE3(reversed)" in text
-    assert _squash("rules/annexes/example.yaml") in text
-    assert _squash(multi.results["warnings"][0]) in text
+    assert "TalgoAV(reversed)" in text
+    assert _squash("rules/annexes/example-na.yaml") in text
+    assert _squash(multi.results.warnings[0]) in text
 
 
 def test_pdf_metadata_dates_are_the_run_date(simple: SimpleNamespace) -> None:
     meta = simple.reader.metadata
     assert meta["/CreationDate"] == "D:20261213070000+00'00"
     assert meta["/ModDate"] == "D:20261213070000+00'00"
-    assert meta["/Title"].startswith(simple.results["name"])
+    assert meta["/Title"].startswith(simple.results.name)
 
 
 def test_same_case_gives_the_same_files(simple: SimpleNamespace, tmp_path: Path) -> None:
@@ -211,35 +214,36 @@ SNAPSHOT_SIMPLE: list[str] = [
     "h1: Simply supported 20 m span",
     "table.kv cover-facts: 7 rows",
     "h2: 1 Summary of findings",
-    "table.findings: 12 rows",
+    "table.findings: 23 rows",
     "h2: 2 Input",
     "h3: 2.1 Case file values",
-    "table.inputs: 18 rows",
+    "table.inputs: 17 rows",
     "h3: 2.2 Rule set in effect",
-    "table.rules-confirm: 5 rows",
+    "table.rules-confirm: 30 rows",
     "h2: 3 Model",
     "h3: 3.1 Bridge",
     "figcaption: Figure 1. Elevation: spans, supports and the fin",
-    "table.kv: 14 rows",
+    "table.kv: 13 rows",
     "h3: 3.2 Modes",
-    "table.modes: 5 rows",
+    "table.modes: 4 rows",
     "figcaption: Figure 2. Mode shapes (max |φ| = 1) of the modes",
     "h3: 3.3 Analysis settings",
     "h4: moving-force",
-    "table.kv: 13 rows",
-    "table.resonant: 7 rows",
+    "table.kv: 14 rows",
+    "table.resonant: 4 rows",
     "h2: 4 Results",
     "h3: 4.1 Static load models and dynamic factor",
-    "table.static: 3 rows",
+    "table.static: 4 rows",
     "h3: 4.2 Model: moving-force",
     "figcaption: Figure 3. moving-force: peak deck acceleration a",
     "figcaption: Figure 4. moving-force: peak deflection and dyna",
-    "figcaption: Figure 5. moving-force: dynamic enhancement (1 +",
-    "figcaption: Figure 6. moving-force: time histories at the go",
+    "figcaption: Figure 5. moving-force: envelopes along the deck",
+    "figcaption: Figure 6. moving-force: dynamic enhancement (1 +",
+    "figcaption: Figure 7. moving-force: time histories at the go",
     "h4: Peak values per train (moving-force)",
-    "table.trains: 11 rows",
+    "table.trains: 4 rows",
     "h2: Appendix A Rules in effect",
-    "table.rules: 7 rows",
+    "table.rules: 41 rows",
     "h2: Appendix B Warnings",
     "h2: Appendix C Software",
 ]
@@ -247,58 +251,49 @@ SNAPSHOT_MULTI: list[str] = [
     "h1: Two-span continuous 2 × 15 m",
     "table.kv cover-facts: 7 rows",
     "h2: 1 Summary of findings",
-    "table.findings: 9 rows",
+    "table.findings: 28 rows",
     "h2: 2 Input",
     "h3: 2.1 Case file values",
-    "table.inputs: 18 rows",
+    "table.inputs: 21 rows",
     "h3: 2.2 Rule set in effect",
-    "table.rules-confirm: 5 rows",
+    "table.rules-confirm: 27 rows",
     "h2: 3 Model",
     "h3: 3.1 Bridge",
     "figcaption: Figure 1. Elevation: spans, supports and the fin",
-    "table.kv: 15 rows",
+    "table.kv: 14 rows",
     "h3: 3.2 Modes",
-    "table.modes: 7 rows",
+    "table.modes: 3 rows",
     "figcaption: Figure 2. Mode shapes (max |φ| = 1) of the modes",
     "h3: 3.3 Analysis settings",
     "h4: moving-force",
-    "table.kv: 13 rows",
-    "table.resonant: 3 rows",
-    "h4: moving-force+dz",
-    "table.kv: 13 rows",
-    "table.resonant: 3 rows",
-    "h4: ttbi",
-    "table.kv: 13 rows",
-    "table.resonant: 3 rows",
+    "table.kv: 14 rows",
+    "table.resonant: 5 rows",
+    "h4: moving-force+additional-damping",
+    "table.kv: 14 rows",
+    "table.resonant: 5 rows",
     "h2: 4 Results",
     "h3: 4.1 Static load models and dynamic factor",
+    "table.static: 4 rows",
     "h3: 4.2 Model: moving-force",
     "figcaption: Figure 3. moving-force: peak deck acceleration a",
     "figcaption: Figure 4. moving-force: peak deflection and dyna",
-    "figcaption: Figure 5. moving-force: dynamic enhancement (1 +",
-    "figcaption: Figure 6. moving-force: time histories at the go",
+    "figcaption: Figure 5. moving-force: envelopes along the deck",
+    "figcaption: Figure 6. moving-force: dynamic enhancement (1 +",
+    "figcaption: Figure 7. moving-force: time histories at the go",
     "h4: Peak values per train (moving-force)",
-    "table.trains: 17 rows",
-    "h3: 4.3 Model: moving-force+dz",
-    "figcaption: Figure 7. moving-force+dz: peak deck acceleratio",
-    "figcaption: Figure 8. moving-force+dz: peak deflection and d",
-    "figcaption: Figure 9. moving-force+dz: dynamic enhancement (",
-    "h4: Peak values per train (moving-force+dz)",
-    "table.trains: 17 rows",
-    "h3: 4.4 Model: ttbi",
-    "figcaption: Figure 10. ttbi: peak deck acceleration against ",
-    "figcaption: Figure 11. ttbi: peak deflection and dynamic inc",
-    "figcaption: Figure 12. ttbi: dynamic enhancement (1 + φ′dyn ",
-    "figcaption: Figure 13. ttbi: time histories at the governing",
-    "figcaption: Figure 14. ttbi: vehicle–track–bridge interactio",
-    "figcaption: Figure 15. ttbi: rail irregularity profile used ",
-    "table.kv: 3 rows",
-    "h4: Peak values per train (ttbi)",
-    "table.trains: 17 rows",
-    "h3: 4.5 Comparison of the models",
-    "figcaption: Figure 16. Comparison of the models: peak deck a",
+    "table.trains: 5 rows",
+    "h3: 4.3 Model: moving-force+additional-damping",
+    "figcaption: Figure 8. moving-force+additional-damping: peak ",
+    "figcaption: Figure 9. moving-force+additional-damping: peak ",
+    "figcaption: Figure 10. moving-force+additional-damping: enve",
+    "figcaption: Figure 11. moving-force+additional-damping: dyna",
+    "figcaption: Figure 12. moving-force+additional-damping: time",
+    "h4: Peak values per train (moving-force+additional-damping)",
+    "table.trains: 5 rows",
+    "h3: 4.4 Comparison of the models",
+    "figcaption: Figure 13. Comparison of the models: peak deck a",
     "h2: Appendix A Rules in effect",
-    "table.rules: 7 rows",
+    "table.rules: 41 rows",
     "h2: Appendix B Warnings",
     "h2: Appendix C Software",
 ]
@@ -322,11 +317,8 @@ def test_cover_and_results_pages_are_not_blank(simple: SimpleNamespace, tmp_path
 
 def test_long_tables_repeat_their_header(tmp_path: Path) -> None:
     """A case echo longer than a page: the header row is printed again on the next page."""
-    rows = [
-        {"key": f"bridge.value_{i}", "written": f"{i} m", "used": f"{i}.0", "unit": "m", "line": i}
-        for i in range(140)
-    ]
-    results = {"name": "Long input", "verdict": "incomplete", "checks": [], "case_input": rows}
+    rows = [InputRow(f"bridge.value_{i}", f"{i} m", f"{i}.0", "m", i, "case") for i in range(140)]
+    results = Results(name="Long input", verdict="incomplete", case_input=rows)
     write_report(results, [], tmp_path, formats=("pdf",))
     pages = [p.extract_text() for p in pypdf.PdfReader(tmp_path / "report.pdf").pages]
     with_header = [i for i, t in enumerate(pages) if "As used (SI)" in t and "bridge.value_" in t]
