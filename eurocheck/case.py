@@ -1,21 +1,16 @@
-"""The case file (``bridge.yaml``): schema, YAML loading with line numbers, units to SI.
+"""The case file (``bridge.yaml``): schema, loading, units to SI.
 
 ``load_case(path)`` returns a validated :class:`Case` whose quantities are SI floats, or raises
-:class:`CaseError` listing *every* problem as ``file:line: key.path: message``.
+:class:`CaseError` listing *every* problem as ``file:line: key.path: message``. Reading YAML with
+line numbers and the input limits are :mod:`eurocheck.yamlsource`; pydantic's errors in the case
+file's words are :mod:`eurocheck.schema_errors`.
 """
 
 from __future__ import annotations
 
-import difflib
 import itertools
-import re
-import types
-import typing
-import warnings
-from collections.abc import Iterator
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal
 
 from pydantic import (
     BaseModel,
@@ -28,10 +23,22 @@ from pydantic import (
     field_validator,
     model_validator,
 )
-from ruamel.yaml import YAML
-from ruamel.yaml.comments import CommentedMap, CommentedSeq
 
+from eurocheck import schema_errors
 from eurocheck.units import UnitError, parse_quantity
+from eurocheck.yamlsource import (  # re-exported: the case file's errors and limits
+    MAX_FILE_BYTES,
+    MAX_NODES,
+    MAX_STRING_CHARS,
+    CaseError,
+    Problem,
+    dotted,
+    line_of,
+    plain,
+    read_input,
+    read_tree,
+    tree_problems,
+)
 
 __all__ = [
     "MAX_FILE_BYTES",
@@ -45,21 +52,14 @@ __all__ = [
     "case_input_table",
     "load_case",
     "parse_case_text",
+    "si_unit_at",
     "tree_problems",
 ]
 
 # --------------------------------------------------------------------------- input limits
-# Generous bounds that no real bridge reaches, so that a mistyped or hostile input file is
-# refused at once (with the limit in the message) instead of running out of memory or time.
+# Generous bounds that no real bridge reaches (those of every input file, MAX_FILE_BYTES,
+# MAX_NODES and MAX_STRING_CHARS, are in eurocheck.yamlsource).
 
-#: Largest input file read (case, study, train, overlay files) [bytes]: 1 MiB. A case file is a
-#: few kB, a train file some 20 bytes per axle.
-MAX_FILE_BYTES = 1024 * 1024
-#: Most values (mappings, lists and scalars) a YAML document may hold once its aliases are
-#: expanded (a "billion laughs" alias bomb stops here). A case file holds about 50.
-MAX_NODES = 100_000
-#: Longest text value (or key) [characters], e.g. the description: about three pages.
-MAX_STRING_CHARS = 10_000
 #: Most spans of a bridge (the model size, hence run time and memory, grows with it).
 MAX_SPANS = 50
 #: Smallest time step the user may ask for [s] (the default follows the highest mode kept).
@@ -388,82 +388,6 @@ class Case(Strict):
         return self
 
 
-# --------------------------------------------------------------------------- errors
-
-
-@dataclass(frozen=True)
-class Problem:
-    """One problem in a case file."""
-
-    file: str
-    line: int | None
-    path: str
-    message: str
-
-    def __str__(self) -> str:
-        where = f"{self.file}:{self.line}" if self.line else self.file
-        return f"{where}: {self.path}: {self.message}" if self.path else f"{where}: {self.message}"
-
-
-class CaseError(Exception):
-    """The case file is invalid; ``problems`` lists every problem found."""
-
-    def __init__(self, problems: list[Problem]):
-        self.problems = problems
-        super().__init__("\n".join(str(p) for p in problems))
-
-
-# --------------------------------------------------------------------------- loading
-
-
-def _yaml() -> YAML:
-    y = YAML(typ="rt")
-    y.allow_duplicate_keys = False
-    return y
-
-
-def read_input(path: str | Path, what: str = "case file") -> bytes:
-    """The bytes of an input file, or :class:`CaseError` if it is missing, a folder or unreadable."""
-    path = Path(path)
-    name = str(path)
-    if not path.exists():
-        raise CaseError([Problem(name, None, "", "no such file")])
-    if path.is_dir():
-        raise CaseError([Problem(name, None, "", f"is a folder, expected a {what} (.yaml)")])
-    try:
-        with path.open("rb") as fh:
-            data = fh.read(MAX_FILE_BYTES + 1)  # never more than the limit into memory
-    except OSError as exc:
-        raise CaseError([Problem(name, None, "", f"cannot be read: {exc.strerror}")]) from None
-    if len(data) > MAX_FILE_BYTES:  # (a device or pipe has no size: say "more than")
-        raise CaseError([_too_large(name, max(path.stat().st_size, len(data)), what)])
-    return data
-
-
-def _too_large(name: str, size: int, what: str = "case file") -> Problem:
-    given, limit = _size_text(size), _size_text(MAX_FILE_BYTES)
-    if size == MAX_FILE_BYTES + 1:
-        given = f"more than {limit}"
-    elif given == limit:
-        given = f"{size} bytes"
-    article = "an" if what[:1] in "aeiou" else "a"
-    return Problem(
-        name,
-        None,
-        "",
-        f"is {given}; {article} {what} may have at most {limit} (MAX_FILE_BYTES): is it the "
-        "right file?",
-    )
-
-
-def _size_text(size: int) -> str:
-    if size >= 1024 * 1024:
-        return f"{size / 1024 / 1024:.3g} MiB"
-    if size >= 1024:
-        return f"{size / 1024:.3g} KiB"
-    return f"{size} bytes"
-
-
 def load_case(path: str | Path) -> Case:
     """Read and validate a case file, including what it refers to (trains, rules, overlays).
 
@@ -491,19 +415,21 @@ def parse_case_text(
     the working folder), the speed range and the model size. Every problem, of the schema and of
     these checks, is reported in one :class:`CaseError`.
     """
-    tree = _parse_yaml(data, name)
-    plain = _plain(tree)
+    tree = read_tree(data, name)
+    doc = plain(tree)
     case: Case | None = None
     problems: list[Problem] = []
     try:
-        case = Case.model_validate(plain)
+        case = Case.model_validate(doc)
     except ValidationError as exc:
-        problems = _problems(exc, tree, name)
+        problems = schema_errors.validation_problems(
+            exc, tree, name, Case, length_limits=_LENGTH_LIMITS, bound_hint=_bound_hint
+        )
     if references:
         from eurocheck.case_checks import reference_problems
 
         problems += reference_problems(
-            plain, tree, name, Path(base_dir) if base_dir is not None else Path.cwd()
+            doc, tree, name, Path(base_dir) if base_dir is not None else Path.cwd()
         )
     if problems:
         unique = list(dict.fromkeys(problems))
@@ -512,432 +438,23 @@ def parse_case_text(
     return case
 
 
-def read_tree(data: bytes | str, name: str) -> CommentedMap:
-    """The YAML tree (with line numbers) of a case file, checked to be a mapping."""
-    return _parse_yaml(data, name)
-
-
-def _parse_yaml(data: bytes | str, name: str) -> CommentedMap:
-    if len(data) > MAX_FILE_BYTES:
-        raise CaseError([_too_large(name, len(data))])
-    if isinstance(data, bytes):
-        if b"\x00" in data:
-            raise CaseError(
-                [Problem(name, None, "", "is a binary file, expected a YAML text file")]
-            )
-        try:
-            text = data.decode("utf-8-sig")
-        except UnicodeDecodeError as exc:
-            raise CaseError(
-                [
-                    Problem(
-                        name,
-                        None,
-                        "",
-                        f"is not UTF-8 text (byte {exc.start}), expected a YAML text file",
-                    )
-                ]
-            ) from None
-    else:
-        text = data
-    if not text.strip() or all(
-        not ln.strip() or ln.lstrip().startswith("#") for ln in text.splitlines()
-    ):
-        raise CaseError(
-            [Problem(name, None, "", "is empty; `eurocheck init` writes a commented example")]
-        )
-    try:
-        with warnings.catch_warnings():  # e.g. a reused anchor: harmless, and not for stderr
-            warnings.simplefilter("ignore")
-            tree = _yaml().load(text)
-    except RecursionError:
-        raise CaseError(
-            [
-                Problem(
-                    name,
-                    None,
-                    "",
-                    "is nested too deeply (lists or mappings hundreds of levels inside each "
-                    "other), expected a case file",
-                )
-            ]
-        ) from None
-    except Exception as exc:  # ruamel raises many error types; all carry a problem mark
-        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
-        line = mark.line + 1 if mark is not None else None
-        what = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise CaseError([Problem(name, line, "", f"malformed YAML: {what}")]) from None
-    if not isinstance(tree, CommentedMap):
-        raise CaseError(
-            [
-                Problem(
-                    name,
-                    1,
-                    "",
-                    f"expected a mapping of keys (name:, bridge:, ...), found {_kind(tree)}",
-                )
-            ]
-        )
-    problems = tree_problems(tree, name)
-    if problems:
-        raise CaseError(problems)
-    return tree
-
-
-def _kind(node: Any) -> str:
-    """What a YAML node is, in the user's words (not ruamel's class names)."""
-    if isinstance(node, dict):
-        return "a mapping"
-    if isinstance(node, list):
-        return "a list"
-    if node is None:
-        return "nothing (null)"
-    if isinstance(node, str):
-        return f"the text {str(node)[:40]!r}"
-    return f"the single value {node!r}"
-
-
-def tree_problems(tree: Any, name: str, what: str = "document") -> list[Problem]:
-    """Problems of size of a YAML tree: more than :data:`MAX_NODES` values once aliases are
-    expanded (an alias bomb), or a text longer than :data:`MAX_STRING_CHARS`.
-
-    Walks the tree without expanding it (each alias is counted each time it is used, as a
-    conversion would expand it) and stops at the first value over the budget, so it takes
-    at most :data:`MAX_NODES` steps.
-    """
-    problems: list[Problem] = []
-    count = 0
-    # (node, its line, its dotted path, the line of the top-level key it is under)
-    stack: list[tuple[Any, int | None, str, int | None]] = [(tree, 1, "", 1)]
-    while stack:
-        node, line, path, top = stack.pop()
-        count += 1
-        if count > MAX_NODES:
-            return [
-                Problem(
-                    name,
-                    top,
-                    path,
-                    f"the {what} holds more than {MAX_NODES} values once its YAML aliases (*name) "
-                    "are expanded (MAX_NODES); write the values out or use fewer aliases",
-                )
-            ]
-        if isinstance(node, dict):
-            lc = getattr(node, "lc", None)
-            for key, value in reversed(list(node.items())):
-                where = f"{path}.{key}" if path else str(key)
-                kline = _lc_line(lc, key, line)
-                if isinstance(key, str) and len(key) > MAX_STRING_CHARS:
-                    problems.append(_long_text(name, kline, path, "a key", len(key)))
-                    continue
-                stack.append((value, kline, where, top if path else kline))
-        elif isinstance(node, list):
-            lc = getattr(node, "lc", None)
-            for i in reversed(range(len(node))):
-                stack.append((node[i], _lc_line(lc, i, line), f"{path}[{i}]", top))
-        elif isinstance(node, str) and len(node) > MAX_STRING_CHARS:
-            problems.append(_long_text(name, line, path, "a text", len(node)))
-    return problems
-
-
-def _lc_line(lc: Any, key: Any, default: int | None) -> int | None:
-    try:
-        entry = lc.data[key]
-    except (AttributeError, KeyError, IndexError, TypeError):
-        return default
-    line = entry[2] if len(entry) > 2 and entry[2] is not None else entry[0]
-    return int(line) + 1
-
-
-def _long_text(name: str, line: int | None, path: str, what: str, n: int) -> Problem:
-    return Problem(
-        name,
-        line,
-        path,
-        f"{what} of {n} characters; at most {MAX_STRING_CHARS} are allowed (MAX_STRING_CHARS)",
-    )
-
-
-def _plain(node: Any) -> Any:
-    if isinstance(node, dict):
-        return {str(k): _plain(v) for k, v in node.items()}
-    if isinstance(node, list):
-        return [_plain(v) for v in node]
-    if hasattr(node, "__float__") and type(node).__name__ == "ScalarFloat":
-        return float(node)
-    if type(node).__name__ in ("ScalarInt", "HexInt", "OctalInt", "BinaryInt"):
-        return int(node)
-    if type(node).__name__ == "ScalarBoolean":
-        return bool(node)
-    if hasattr(node, "isoformat"):  # YAML dates/times: keep as text
-        return str(node)
-    if isinstance(node, str):
-        return str(node)
-    return node
-
-
-def _line_of(tree: Any, loc: tuple[Any, ...]) -> int | None:
-    """Line (1-based) of the deepest node of ``loc`` present in the YAML tree."""
-    node, line = tree, None
-    for part in loc:
-        if isinstance(node, CommentedMap) and part in node:
-            kl, _, vl, _ = node.lc.data[part]
-            line = (vl if vl is not None else kl) + 1
-            node = node[part]
-        elif isinstance(node, CommentedSeq) and isinstance(part, int) and 0 <= part < len(node):
-            line = node.lc.data[part][0] + 1
-            node = node[part]
-        else:
-            break
-    if line is None and isinstance(tree, CommentedMap):
-        line = 1
-    return line
-
-
-def _key_line(tree: Any, loc: tuple[Any, ...]) -> int | None:
-    """Line of the *key* at ``loc`` (for unknown keys)."""
-    parent = tree
-    for part in loc[:-1]:
-        try:
-            parent = parent[part]
-        except (KeyError, IndexError, TypeError):
-            return _line_of(tree, loc)
-    if isinstance(parent, CommentedMap) and loc and loc[-1] in parent:
-        return parent.lc.data[loc[-1]][0] + 1
-    return _line_of(tree, loc)
-
-
-def _model_at(loc: tuple[Any, ...]) -> type[BaseModel] | None:
-    """The pydantic model that owns the mapping at ``loc`` (for did-you-mean hints)."""
-    model: Any = Case
-    for part in loc:
-        if isinstance(part, int):
-            continue
-        if (
-            not (isinstance(model, type) and issubclass(model, BaseModel))
-            or part not in model.model_fields
-        ):
-            return None
-        model = _first_model(model.model_fields[part].annotation)
-    return model if isinstance(model, type) and issubclass(model, BaseModel) else None
-
-
-def _first_model(annotation: Any) -> Any:
-    for arg in _walk_annotation(annotation):
-        if isinstance(arg, type) and issubclass(arg, BaseModel):
-            return arg
-    return None
-
-
-def _walk_annotation(annotation: Any) -> Iterator[Any]:
-    yield annotation
-    origin = typing.get_origin(annotation)
-    if origin in (Union, types.UnionType, list, typing.Annotated) or origin is not None:
-        for arg in typing.get_args(annotation):
-            yield from _walk_annotation(arg)
-
-
-def _dotted(loc: tuple[Any, ...]) -> str:
-    out = ""
-    for part in loc:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out
-
-
-_MISSING = object()
-_PYDANTIC_TAG = re.compile(r"^(float|int|str|bool|[a-z-]+\[.*\]|function-[a-z]+|[A-Z][A-Za-z]+)$")
-
-
-def _clean_loc(loc: tuple[Any, ...], tree: Any) -> tuple[Any, ...]:
-    """Drop pydantic's union-branch tags (``float``, ``list[...]``, ``function-before[...]``,
-    model names) from an error location; a part that is a key of the YAML file is kept."""
-    keep: list[Any] = []
-    node = tree
-    for part in loc:
-        key = (
-            next((k for k in node if str(k) == part), _MISSING)
-            if isinstance(node, dict)
-            else _MISSING
-        )
-        if (
-            key is _MISSING
-            and isinstance(node, list)
-            and isinstance(part, int)
-            and 0 <= part < len(node)
-        ):
-            key = part
-        if key is not _MISSING:
-            node = node[key]
-            keep.append(part)
-        elif isinstance(part, str) and _PYDANTIC_TAG.match(part):
-            continue
-        else:
-            node = None
-            keep.append(part)
-    return tuple(keep)
-
-
-def _problems(exc: ValidationError, tree: Any, name: str) -> list[Problem]:
-    grouped: dict[tuple[Any, ...], list[dict[str, Any]]] = {}
-    for err in exc.errors(include_url=False):
-        loc = _clean_loc(tuple(err["loc"]), tree)
-        grouped.setdefault(loc, []).append(err)
-    problems = []
-    for loc, errs in grouped.items():
-        problems.append(_one_problem(loc, errs, tree, name))
-    problems.sort(key=lambda p: (p.line or 0, p.path))
-    # drop exact duplicates (unions report one error per branch)
-    seen, unique = set(), []
-    for p in problems:
-        if (p.line, p.path, p.message) not in seen:
-            seen.add((p.line, p.path, p.message))
-            unique.append(p)
-    return unique
-
-
-def _one_problem(loc: tuple[Any, ...], errs: list[dict[str, Any]], tree: Any, name: str) -> Problem:
-    types_ = {e["type"] for e in errs}
-    path = _dotted(loc)
-    if not loc:  # a problem of the document as a whole
-        msgs = (e["msg"].removeprefix("Value error, ") for e in errs)
-        return Problem(name, 1, "", "; ".join(dict.fromkeys(msgs)))
-    if "extra_forbidden" in types_:
-        key = str(loc[-1])
-        owner = _model_at(loc[:-1])
-        options = list(owner.model_fields) if owner else []
-        near = difflib.get_close_matches(key, options, n=1, cutoff=0.5)
-        hint = f"; did you mean {near[0]!r}?" if near else ""
-        allowed = f" (allowed: {', '.join(options)})" if options else ""
-        return Problem(name, _key_line(tree, loc), path, f"unknown key {key!r}{hint}{allowed}")
-    if "missing" in types_:
-        owner = _model_at(loc[:-1])
-        desc = ""
-        if owner and loc and loc[-1] in owner.model_fields:
-            d = owner.model_fields[loc[-1]].description
-            desc = f" ({d})" if d else ""
-        line = _key_line(tree, loc[:-1]) if loc[:-1] else 1
-        return Problem(name, line, path, f"required key is missing{desc}")
-    # prefer the most specific message: a value error (units, consistency) over union noise
-    value_errs = [e for e in errs if e["type"] in ("value_error", "assertion_error")]
-    specific = [e for e in errs if e["type"] not in _UNION_NOISE]
-    non_literal = [e for e in errs if e["type"] != "literal_error"]
-    chosen = value_errs or specific or non_literal or errs
-    messages = []
-    for e in chosen:
-        msg = e["msg"]
-        if msg.startswith("Value error, "):
-            msg = msg[len("Value error, ") :]
-        if e["type"] in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
-            msg = _bound_message(e, loc)
-        elif e["type"] == "literal_error":
-            msg = (
-                f"{e.get('input')!r} is not allowed: {msg.replace('Input should be ', 'expected ')}"
-            )
-        elif e["type"] in _TYPE_WORDS or e["type"] in _LENGTH_TYPES:
-            msg = _type_message(e, loc)
-        messages.append(msg)
-    msg = "; ".join(dict.fromkeys(messages))
-    got = errs[0].get("input")
-    if (
-        got is not None
-        and not isinstance(got, dict | list)
-        and repr(got) not in msg
-        and str(got) not in msg
-    ):
-        msg = f"{msg} (got {got!r})"
-    line = _key_line(tree, loc) if isinstance(_node_at(tree, loc), dict) else _line_of(tree, loc)
-    return Problem(name, line, path, msg)
-
-
-#: Errors of the branches of a union that did not match the value's kind (``5 t/m`` for
-#: ``quantity | list[quantity]`` also fails as a list): dropped when a more specific one exists.
-_UNION_NOISE = {
-    "list_type",
-    "dict_type",
-    "model_type",
-    "model_attributes_type",
-    "float_type",
-    "float_parsing",
-    "string_type",
-    "bool_type",
-    "bool_parsing",
-    "int_type",
-    "int_parsing",
-    "literal_error",
-    "is_instance_of",
-}
-#: pydantic's type errors in the case file's words.
-_TYPE_WORDS = {
-    "list_type": "expected a list, e.g. [a, b]",
-    "dict_type": "expected a mapping of keys",
-    "model_type": "expected a mapping of keys",
-    "model_attributes_type": "expected a mapping of keys",
-    "string_type": "expected a text",
-    "bool_type": "expected true or false",
-    "bool_parsing": "expected true or false",
-    "int_type": "expected a whole number",
-    "int_parsing": "expected a whole number",
-    "int_from_float": "expected a whole number",
-    "float_type": "expected a number",
-    "float_parsing": "expected a number",
-}
-_LENGTH_TYPES = {"too_short", "too_long", "string_too_short", "string_too_long"}
 #: Why a list has a maximum length (named after the limit).
 _LENGTH_LIMITS = {"spans": "MAX_SPANS: the model size, run time and memory grow with the spans"}
 
 
-def _type_message(err: dict[str, Any], loc: tuple[Any, ...]) -> str:
-    kind, ctx, got = err["type"], err.get("ctx") or {}, err.get("input")
-    if kind in _TYPE_WORDS:
-        msg = _TYPE_WORDS[kind]
-        if msg == "expected a mapping of keys":
-            owner = _model_at(loc)
-            if owner is not None:
-                msg += f" ({', '.join(owner.model_fields)})"
-        if isinstance(got, dict | list):  # a scalar is quoted by the caller
-            msg += f", got {_kind(got)}"
-        return msg
-    field = next((p for p in reversed(loc) if isinstance(p, str)), "")
-    if kind == "too_short":
-        n = ctx.get("min_length")
-        return f"give at least {n} value{'s' if n != 1 else ''}, got {ctx.get('actual_length')}"
-    if kind == "too_long":
-        why = f" ({_LENGTH_LIMITS[field]})" if field in _LENGTH_LIMITS else ""
-        return f"at most {ctx.get('max_length')} values are allowed{why}, got {ctx.get('actual_length')}"
-    if kind == "string_too_short":
-        n = ctx.get("min_length")
-        return "must not be empty" if n == 1 else f"give at least {n} characters"
-    return f"at most {ctx.get('max_length')} characters are allowed"
-
-
-def _node_at(tree: Any, loc: tuple[Any, ...]) -> Any:
-    node = tree
-    for part in loc:
-        try:
-            node = node[part]
-        except (KeyError, IndexError, TypeError):
-            return None
-    return node
-
-
-def _bound_message(err: dict[str, Any], loc: tuple[Any, ...]) -> str:
-    ctx = err.get("ctx", {})
-    value = err.get("input")
-    words = {
-        "greater_than": ("greater than", "gt"),
-        "greater_than_equal": ("at least", "ge"),
-        "less_than": ("less than", "lt"),
-        "less_than_equal": ("at most", "le"),
-    }[err["type"]]
-    bound = ctx.get(words[1])
-    field = next((p for p in reversed(loc) if isinstance(p, str)), "")
+def _bound_hint(field: str, err: dict[str, Any]) -> str | None:
+    """A damping ratio over 100 % is most likely a percentage written without ``%``."""
     if field == "damping" and err["type"] == "less_than":
+        value = err.get("input")
         return (
             f"a damping ratio must be less than 100 % (write '1 %' for one percent; got {value!r})"
         )
-    unit = _si_unit_at(loc)
-    unit = "" if unit in ("", "-") else f" {unit}"
-    return f"must be {words[0]} {bound}{unit}, got {value!r}"
+    return None
+
+
+def si_unit_at(loc: tuple[Any, ...]) -> str:
+    """The SI unit of the case-file quantity at ``loc`` (``"-"`` for a ratio; ``""`` if none)."""
+    return schema_errors.si_unit_at(Case, loc)
 
 
 # --------------------------------------------------------------------------- echo
@@ -972,11 +489,11 @@ def case_input_table(case: Case, data: bytes | str, name: str = "<case>") -> lis
                 value = None
                 break
         return {
-            "key": _dotted(loc),
+            "key": dotted(loc),
             "written": _text(written),
             "used": _text(value),
-            "unit": _si_unit_at(loc),
-            "line": _line_of(tree, loc),
+            "unit": si_unit_at(loc),
+            "line": line_of(tree, loc),
         }
 
     visit(tree, ())
@@ -989,21 +506,3 @@ def _text(value: Any) -> str:
     if isinstance(value, float):
         return f"{value:.6g}"
     return str(value)
-
-
-def _si_unit_at(loc: tuple[Any, ...]) -> str:
-    keys = [i for i, p in enumerate(loc) if isinstance(p, str)]
-    if not keys:
-        return ""
-    owner, key = _model_at(loc[: keys[-1]]), loc[keys[-1]]
-    if owner is None or key not in owner.model_fields:
-        return ""
-    field = owner.model_fields[key]
-    if isinstance(field.json_schema_extra, dict) and "si_unit" in field.json_schema_extra:
-        return field.json_schema_extra["si_unit"] or "-"
-    for arg in _walk_annotation(field.annotation):
-        for meta in getattr(arg, "__metadata__", ()):
-            extra = getattr(meta, "json_schema_extra", None)
-            if isinstance(extra, dict) and "si_unit" in extra:
-                return extra["si_unit"] or "-"
-    return ""

@@ -17,15 +17,16 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from eurocheck.case import (
+from eurocheck.units import UnitError, parse_quantity
+from eurocheck.yamlsource import (
     CaseError,
     Problem,
-    _line_of,
-    _yaml,
+    dotted,
+    line_of,
     read_input,
     tree_problems,
+    yaml_loader,
 )
-from eurocheck.units import UnitError, parse_quantity
 
 __all__ = [
     "MAX_DECK_POINTS",
@@ -58,7 +59,7 @@ def reference_problems(doc: Any, tree: Any, name: str, base_dir: Path) -> list[P
     problems: list[Problem] = []
 
     def add(loc: tuple[Any, ...], message: str, file: str | None = None) -> None:
-        problems.append(Problem(file or name, _line_of(tree, loc), _dotted(loc), message))
+        problems.append(Problem(file or name, line_of(tree, loc), dotted(loc), message))
 
     rules = _rules(doc, base_dir, add, problems)
     _trains(doc, base_dir, rules, add, problems)
@@ -88,13 +89,6 @@ def _si(value: Any, unit: str) -> float | None:
     except (UnitError, TypeError):
         return None
     return out if out > 0 else None
-
-
-def _dotted(loc: tuple[Any, ...]) -> str:
-    out = ""
-    for part in loc:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out
 
 
 def _kmh(v_ms: float) -> str:
@@ -173,7 +167,7 @@ def _overlay_readable(path: Path, problems: list[Problem]) -> bool:
         problems.append(Problem(str(path), None, "", f"is not UTF-8 text (byte {exc.start})"))
         return False
     try:
-        tree = _yaml().load(text)
+        tree = yaml_loader().load(text)
     except Exception:  # malformed YAML: the rules loader says where
         return True
     found = tree_problems(tree, str(path), "overlay file")

@@ -6,14 +6,15 @@ from typing import Any
 
 from pydantic import BaseModel
 
-from eurocheck.case import Case, _first_model, _walk_annotation
+from eurocheck.case import Case
+from eurocheck.schema_errors import first_model, walk_annotation
 
 
 def _type_text(field: Any) -> str:
     parts = []
     if isinstance(field.json_schema_extra, dict) and "si_unit" in field.json_schema_extra:
         parts.append(f"quantity [{field.json_schema_extra['si_unit'] or '-'}]")
-    for arg in _walk_annotation(field.annotation):
+    for arg in walk_annotation(field.annotation):
         for meta in getattr(arg, "__metadata__", ()):
             extra = getattr(meta, "json_schema_extra", None)
             if isinstance(extra, dict) and "si_unit" in extra:
@@ -65,7 +66,7 @@ def case_reference_markdown() -> str:
             lines.append(
                 f"| `{key}` | {_type_text(field)} | {_default_text(field)} | {field.description or ''} |"
             )
-            sub = _first_model(field.annotation)
+            sub = first_model(field.annotation)
             if sub is not None:
                 subs.append((sub, f"{path}.{key}" if path != "(top level)" else key))
         lines.append("")
@@ -79,14 +80,14 @@ def case_reference_markdown() -> str:
 
 def _limits() -> list[str]:
     """The input limits (named module constants), each with its documentation comment."""
-    from eurocheck import case, case_checks
+    from eurocheck import case, case_checks, yamlsource
     from eurocheck.study import spec
     from eurocheck.trains import real
 
     rows = [
-        (case, "MAX_FILE_BYTES"),
-        (case, "MAX_NODES"),
-        (case, "MAX_STRING_CHARS"),
+        (yamlsource, "MAX_FILE_BYTES"),
+        (yamlsource, "MAX_NODES"),
+        (yamlsource, "MAX_STRING_CHARS"),
         (case, "MAX_SPANS"),
         (case, "MIN_TIME_STEP_S"),
         (case_checks, "MAX_DECK_POINTS"),

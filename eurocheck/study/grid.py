@@ -22,20 +22,12 @@ from typing import Any
 
 from ruamel.yaml import YAML
 
-from eurocheck.case import (
-    Case,
-    CaseError,
-    Problem,
-    _line_of,
-    _plain,
-    parse_case_text,
-    read_input,
-    read_tree,
-)
+from eurocheck.case import Case, parse_case_text
 from eurocheck.study.spec import DERIVE_PREFIX, DERIVE_SUFFIX, StudyFile
 from eurocheck.units import UnitError, parse_quantity
+from eurocheck.yamlsource import CaseError, Problem, line_of, plain, read_input, read_tree
 
-__all__ = ["Cell", "Grid", "expand", "stiffness_for_frequency"]
+__all__ = ["Cell", "Grid", "dotted_loc", "expand", "stiffness_for_frequency"]
 
 #: Suffixes that make an ``analysis.trains`` item a train file (as eurocheck.trains.catalogue).
 TRAIN_FILE_SUFFIXES = (".yaml", ".yml", ".csv")
@@ -197,7 +189,7 @@ def expand(study: StudyFile) -> Grid:
     base_path = study.base_path
     base_data = read_input(base_path)  # with the input limits of a case file
     base_tree = read_tree(base_data, str(base_path))
-    base = _plain(base_tree)
+    base = plain(base_tree)
     _absolute(base, base_path.parent)
     here = study.path.parent
 
@@ -263,8 +255,8 @@ def expand(study: StudyFile) -> Grid:
             elif not p.path:  # a problem of the whole case (e.g. HSLM-B without hslm_b)
                 k = (study.name, study.key_line("vary"), "vary", p.message)
             else:
-                loc = _loc(p.path)
-                k = (str(base_path), _line_of(base_tree, loc) if loc else None, p.path, p.message)
+                loc = dotted_loc(p.path)
+                k = (str(base_path), line_of(base_tree, loc) if loc else None, p.path, p.message)
             found.setdefault(k, []).append(index)
         if case is None:
             continue
@@ -366,17 +358,19 @@ def _derive(
 
 def _origin_of(path: str, origins: dict[str, _Origin]) -> _Origin | None:
     """The override a problem at the dotted ``path`` (e.g. ``bridge.spans[0]``) comes from."""
-    plain = re.sub(r"\[\d+\]", "", path)
+    bare = re.sub(r"\[\d+\]", "", path)
     for key, origin in origins.items():
-        if plain == key or plain.startswith(key + "."):
+        if bare == key or bare.startswith(key + "."):
             return origin
     for key, origin in origins.items():  # a problem of a whole section (e.g. bridge consistency)
-        if plain and key.startswith(plain + "."):
+        if bare and key.startswith(bare + "."):
             return origin
     return None
 
 
-def _loc(path: str) -> tuple[Any, ...]:
+def dotted_loc(path: str) -> tuple[Any, ...]:
+    """``bridge.spans[1]`` → ``("bridge", "spans", 1)`` (the inverse of
+    :func:`eurocheck.yamlsource.dotted`)."""
     out: list[Any] = []
     for name, index in re.findall(r"([^.\[\]]+)|\[(\d+)\]", path):
         out.append(int(index) if index else name)

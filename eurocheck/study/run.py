@@ -26,12 +26,13 @@ from pathlib import Path
 
 import pandas as pd
 
-from eurocheck.case import CaseError, _si_unit_at
+from eurocheck.case import si_unit_at
 from eurocheck.outdir import check_output_folder, mark_output_folder
 from eurocheck.study.executors import Executor, make_executor
-from eurocheck.study.grid import Cell, Grid, _loc, expand
+from eurocheck.study.grid import Cell, Grid, dotted_loc, expand
 from eurocheck.study.spec import load_study
 from eurocheck.study.store import Store, cell_rows, error_rows, ordered_columns
+from eurocheck.yamlsource import CaseError
 
 __all__ = ["CellTask", "StudySummary", "compare_models", "run_cell", "run_study"]
 
@@ -313,7 +314,7 @@ def plot_study(
         ax2.set_ylabel("acc(MF+Δζ) / acc(MF)")
         ax2.legend(fontsize=7)
         ax2.grid(True, alpha=0.3)
-    unit = _si_unit_at(_loc(x_key))
+    unit = si_unit_at(dotted_loc(x_key))
     axes[-1][0].set_xlabel(f"{x_key} [{unit}]" if unit and unit != "-" else x_key)
     fig.tight_layout()
     tmp = path.with_name(f".{path.name}.tmp.png")

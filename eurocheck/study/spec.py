@@ -4,8 +4,8 @@ A study maps the case pipeline over a grid of cases made from one *base* case fi
 lists values of dotted case keys (combined as a cartesian product, or element by element with
 ``combine: zip``), ``set`` overrides keys in every cell and ``derive`` computes a key from the
 others (the bending stiffness that gives a chosen first frequency). Problems are reported as
-:class:`eurocheck.case.Problem` (``file:line: key: message``) inside a
-:class:`eurocheck.case.CaseError`, exactly like a case file.
+:class:`eurocheck.yamlsource.Problem` (``file:line: key: message``) inside a
+:class:`eurocheck.yamlsource.CaseError`, exactly like a case file.
 """
 
 from __future__ import annotations
@@ -19,18 +19,14 @@ from typing import Any, Literal
 from pydantic import BaseModel, Field, ValidationError, field_validator
 from ruamel.yaml.comments import CommentedMap
 
-from eurocheck.case import (
-    Case,
+from eurocheck.case import Case, Frequency, Strict
+from eurocheck.schema_errors import clean_loc, first_model, one_problem
+from eurocheck.yamlsource import (
     CaseError,
-    Frequency,
     Problem,
-    Strict,
-    _clean_loc,
-    _first_model,
-    _key_line,
-    _line_of,
-    _one_problem,
-    _plain,
+    key_line,
+    line_of,
+    plain,
     read_input,
     read_tree,
 )
@@ -110,11 +106,11 @@ class StudyFile:
 
     def line(self, *loc: Any) -> int | None:
         """Line (1-based) of the node at ``loc`` in the study file, e.g. ``("vary", key, 2)``."""
-        return _line_of(self.tree, loc)
+        return line_of(self.tree, loc)
 
     def key_line(self, *loc: Any) -> int | None:
         """Line (1-based) of the key at ``loc`` in the study file."""
-        return _key_line(self.tree, loc)
+        return key_line(self.tree, loc)
 
 
 def check_key(key: str) -> str | None:
@@ -136,7 +132,7 @@ def check_key(key: str) -> str | None:
             hint = f"; did you mean {'.'.join([*parts[:i], near[0]])!r}?" if near else ""
             where = ".".join(parts[:i]) or "the case file"
             return f"{where} has no key {part!r}{hint} (allowed: {', '.join(options)})"
-        model = _first_model(model.model_fields[part].annotation)
+        model = first_model(model.model_fields[part].annotation)
     return None
 
 
@@ -151,10 +147,10 @@ def load_study(path: str | Path) -> StudyFile:
     path = Path(path)
     name = str(path)
     tree = read_tree(read_input(path, "study file"), name)
-    plain = _plain(tree)
-    problems = _key_problems(plain, tree, path)
+    doc = plain(tree)
+    problems = _key_problems(doc, tree, path)
     try:
-        spec = StudySpec.model_validate(plain)
+        spec = StudySpec.model_validate(doc)
     except ValidationError as exc:
         problems += _spec_problems(exc, tree, name)
     if problems:
@@ -165,7 +161,7 @@ def load_study(path: str | Path) -> StudyFile:
 def _spec_problems(exc: ValidationError, tree: Any, name: str) -> list[Problem]:
     grouped: dict[tuple[Any, ...], list[dict[str, Any]]] = {}
     for err in exc.errors(include_url=False):
-        grouped.setdefault(_clean_loc(tuple(err["loc"]), tree), []).append(err)
+        grouped.setdefault(clean_loc(tuple(err["loc"]), tree), []).append(err)
     problems = []
     for loc, errs in grouped.items():
         extra = [e for e in errs if e["type"] == "extra_forbidden"]
@@ -178,7 +174,7 @@ def _spec_problems(exc: ValidationError, tree: Any, name: str) -> list[Problem]:
             problems.append(
                 Problem(
                     name,
-                    _key_line(tree, loc),
+                    key_line(tree, loc),
                     ".".join(map(str, loc)),
                     f"unknown key {loc[-1]!r}{hint} (allowed: {', '.join(options)})",
                 )
@@ -187,23 +183,24 @@ def _spec_problems(exc: ValidationError, tree: Any, name: str) -> list[Problem]:
             problems.append(
                 Problem(
                     name,
-                    _key_line(tree, loc),
+                    key_line(tree, loc),
                     f"derive.{loc[1]}",
                     f"cannot be derived; derivable keys: {', '.join(DERIVABLE)}",
                 )
             )
         else:
-            problems.append(_one_problem(loc, errs, tree, name))
+            # hints (field descriptions, did-you-mean) looked up in the case schema, as before
+            problems.append(one_problem(loc, errs, tree, name, Case))
     return sorted(problems, key=lambda p: (p.line or 0, p.path))
 
 
-def _key_problems(plain: dict[str, Any], tree: CommentedMap, path: Path) -> list[Problem]:
+def _key_problems(doc: dict[str, Any], tree: CommentedMap, path: Path) -> list[Problem]:
     """Unknown dotted keys, keys given twice (in vary and set, or one inside the other), zip
     lengths and the base file; checked on the raw document so that they are reported together
     with the schema's problems."""
     name = str(path)
     sections = {
-        s: plain.get(s) if isinstance(plain.get(s), dict) else {} for s in ("vary", "set", "derive")
+        s: doc.get(s) if isinstance(doc.get(s), dict) else {} for s in ("vary", "set", "derive")
     }
     problems = []
     owners = [(s, str(k)) for s, d in sections.items() for k in d]
@@ -218,7 +215,7 @@ def _key_problems(plain: dict[str, Any], tree: CommentedMap, path: Path) -> list
         else:
             why = check_key(key)
         if why:
-            problems.append(Problem(name, _key_line(tree, (section, key)), f"{section}.{key}", why))
+            problems.append(Problem(name, key_line(tree, (section, key)), f"{section}.{key}", why))
     for i, (sa, a) in enumerate(owners):
         for sb, b in owners[i + 1 :]:
             x, y = _strip_derive(a), _strip_derive(b)  # a derived key is set nowhere else
@@ -226,7 +223,7 @@ def _key_problems(plain: dict[str, Any], tree: CommentedMap, path: Path) -> list
                 problems.append(
                     Problem(
                         name,
-                        _key_line(tree, (sb, b)),
+                        key_line(tree, (sb, b)),
                         f"{sb}.{b}",
                         f"overlaps {sa}.{a}: give each case key once",
                     )
@@ -234,35 +231,35 @@ def _key_problems(plain: dict[str, Any], tree: CommentedMap, path: Path) -> list
     lengths = {k: len(v) for k, v in sections["vary"].items() if isinstance(v, list)}
     cells = (
         max(lengths.values(), default=0)
-        if plain.get("combine") == "zip"
+        if doc.get("combine") == "zip"
         else math.prod(lengths.values())
     )
     if cells > MAX_CELLS:
         problems.append(
             Problem(
                 name,
-                _key_line(tree, ("vary",)),
+                key_line(tree, ("vary",)),
                 "vary",
                 f"the study has {cells} cells; at most {MAX_CELLS} are allowed (MAX_CELLS): "
                 "vary fewer values, or split the study",
             )
         )
-    if plain.get("combine") == "zip" and len(set(lengths.values())) > 1:
+    if doc.get("combine") == "zip" and len(set(lengths.values())) > 1:
         text = ", ".join(f"{k}: {n}" for k, n in lengths.items())
         problems.append(
             Problem(
                 name,
-                _key_line(tree, ("combine",)),
+                key_line(tree, ("combine",)),
                 "combine",
                 f"zip needs vary lists of one length, got {text}",
             )
         )
-    base = plain.get("base")
+    base = doc.get("base")
     if isinstance(base, str) and base and not (path.parent / base).is_file():
         problems.append(
             Problem(
                 name,
-                _line_of(tree, ("base",)),
+                line_of(tree, ("base",)),
                 "base",
                 f"no such case file {(path.parent / base).resolve()}",
             )

@@ -20,9 +20,9 @@ from typing import Any
 import numpy as np
 from ruamel.yaml import YAML
 
-from eurocheck.case import CaseError, read_input, tree_problems
 from eurocheck.trains.train import Train
 from eurocheck.units import UnitError, check_units, parse_quantity, parse_unit, ureg
+from eurocheck.yamlsource import CaseError, read_input, tree_problems
 
 __all__ = ["MAX_AXLES", "TrainFileError", "load_train_file", "parse_train_text"]
 

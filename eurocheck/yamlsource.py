@@ -1,0 +1,338 @@
+"""Input files as YAML trees that remember their lines, and errors located in them.
+
+Every input file (case, study, train and overlay files) is read with the same limits
+(:data:`MAX_FILE_BYTES`, :data:`MAX_NODES`, :data:`MAX_STRING_CHARS`) and every problem found in
+one is a :class:`Problem` (``file:line: key.path: message``), raised together in a
+:class:`CaseError`. A *location* (``loc``) is a tuple of mapping keys and list indices, as in
+``("bridge", "spans", 1)``; :func:`line_of` and :func:`key_line` find its line in the tree,
+:func:`dotted` writes it as ``bridge.spans[1]``.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ruamel.yaml import YAML
+from ruamel.yaml.comments import CommentedMap, CommentedSeq
+
+__all__ = [
+    "MAX_FILE_BYTES",
+    "MAX_NODES",
+    "MAX_STRING_CHARS",
+    "CaseError",
+    "Problem",
+    "dotted",
+    "key_line",
+    "line_of",
+    "node_at",
+    "node_kind",
+    "plain",
+    "read_input",
+    "read_tree",
+    "tree_problems",
+    "yaml_loader",
+]
+
+# --------------------------------------------------------------------------- input limits
+# Generous bounds that no real bridge reaches, so that a mistyped or hostile input file is
+# refused at once (with the limit in the message) instead of running out of memory or time.
+
+#: Largest input file read (case, study, train, overlay files) [bytes]: 1 MiB. A case file is a
+#: few kB, a train file some 20 bytes per axle.
+MAX_FILE_BYTES = 1024 * 1024
+#: Most values (mappings, lists and scalars) a YAML document may hold once its aliases are
+#: expanded (a "billion laughs" alias bomb stops here). A case file holds about 50.
+MAX_NODES = 100_000
+#: Longest text value (or key) [characters], e.g. the description: about three pages.
+MAX_STRING_CHARS = 10_000
+
+
+# --------------------------------------------------------------------------- errors
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One problem in a case file."""
+
+    file: str
+    line: int | None
+    path: str
+    message: str
+
+    def __str__(self) -> str:
+        where = f"{self.file}:{self.line}" if self.line else self.file
+        return f"{where}: {self.path}: {self.message}" if self.path else f"{where}: {self.message}"
+
+
+class CaseError(Exception):
+    """The case file is invalid; ``problems`` lists every problem found."""
+
+    def __init__(self, problems: list[Problem]):
+        self.problems = problems
+        super().__init__("\n".join(str(p) for p in problems))
+
+
+# --------------------------------------------------------------------------- loading
+
+
+def yaml_loader() -> YAML:
+    """A round-trip YAML loader (trees keep their lines) that refuses duplicate keys."""
+    y = YAML(typ="rt")
+    y.allow_duplicate_keys = False
+    return y
+
+
+def read_input(path: str | Path, what: str = "case file") -> bytes:
+    """The bytes of an input file, or :class:`CaseError` if it is missing, a folder or unreadable."""
+    path = Path(path)
+    name = str(path)
+    if not path.exists():
+        raise CaseError([Problem(name, None, "", "no such file")])
+    if path.is_dir():
+        raise CaseError([Problem(name, None, "", f"is a folder, expected a {what} (.yaml)")])
+    try:
+        with path.open("rb") as fh:
+            data = fh.read(MAX_FILE_BYTES + 1)  # never more than the limit into memory
+    except OSError as exc:
+        raise CaseError([Problem(name, None, "", f"cannot be read: {exc.strerror}")]) from None
+    if len(data) > MAX_FILE_BYTES:  # (a device or pipe has no size: say "more than")
+        raise CaseError([_too_large(name, max(path.stat().st_size, len(data)), what)])
+    return data
+
+
+def _too_large(name: str, size: int, what: str = "case file") -> Problem:
+    given, limit = _size_text(size), _size_text(MAX_FILE_BYTES)
+    if size == MAX_FILE_BYTES + 1:
+        given = f"more than {limit}"
+    elif given == limit:
+        given = f"{size} bytes"
+    article = "an" if what[:1] in "aeiou" else "a"
+    return Problem(
+        name,
+        None,
+        "",
+        f"is {given}; {article} {what} may have at most {limit} (MAX_FILE_BYTES): is it the "
+        "right file?",
+    )
+
+
+def _size_text(size: int) -> str:
+    if size >= 1024 * 1024:
+        return f"{size / 1024 / 1024:.3g} MiB"
+    if size >= 1024:
+        return f"{size / 1024:.3g} KiB"
+    return f"{size} bytes"
+
+
+def read_tree(data: bytes | str, name: str) -> CommentedMap:
+    """The YAML tree (with line numbers) of a case file, checked to be a mapping."""
+    if len(data) > MAX_FILE_BYTES:
+        raise CaseError([_too_large(name, len(data))])
+    if isinstance(data, bytes):
+        if b"\x00" in data:
+            raise CaseError(
+                [Problem(name, None, "", "is a binary file, expected a YAML text file")]
+            )
+        try:
+            text = data.decode("utf-8-sig")
+        except UnicodeDecodeError as exc:
+            raise CaseError(
+                [
+                    Problem(
+                        name,
+                        None,
+                        "",
+                        f"is not UTF-8 text (byte {exc.start}), expected a YAML text file",
+                    )
+                ]
+            ) from None
+    else:
+        text = data
+    if not text.strip() or all(
+        not ln.strip() or ln.lstrip().startswith("#") for ln in text.splitlines()
+    ):
+        raise CaseError(
+            [Problem(name, None, "", "is empty; `eurocheck init` writes a commented example")]
+        )
+    try:
+        with warnings.catch_warnings():  # e.g. a reused anchor: harmless, and not for stderr
+            warnings.simplefilter("ignore")
+            tree = yaml_loader().load(text)
+    except RecursionError:
+        raise CaseError(
+            [
+                Problem(
+                    name,
+                    None,
+                    "",
+                    "is nested too deeply (lists or mappings hundreds of levels inside each "
+                    "other), expected a case file",
+                )
+            ]
+        ) from None
+    except Exception as exc:  # ruamel raises many error types; all carry a problem mark
+        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+        line = mark.line + 1 if mark is not None else None
+        what = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise CaseError([Problem(name, line, "", f"malformed YAML: {what}")]) from None
+    if not isinstance(tree, CommentedMap):
+        raise CaseError(
+            [
+                Problem(
+                    name,
+                    1,
+                    "",
+                    f"expected a mapping of keys (name:, bridge:, ...), found {node_kind(tree)}",
+                )
+            ]
+        )
+    problems = tree_problems(tree, name)
+    if problems:
+        raise CaseError(problems)
+    return tree
+
+
+def node_kind(node: Any) -> str:
+    """What a YAML node is, in the user's words (not ruamel's class names)."""
+    if isinstance(node, dict):
+        return "a mapping"
+    if isinstance(node, list):
+        return "a list"
+    if node is None:
+        return "nothing (null)"
+    if isinstance(node, str):
+        return f"the text {str(node)[:40]!r}"
+    return f"the single value {node!r}"
+
+
+def tree_problems(tree: Any, name: str, what: str = "document") -> list[Problem]:
+    """Problems of size of a YAML tree: more than :data:`MAX_NODES` values once aliases are
+    expanded (an alias bomb), or a text longer than :data:`MAX_STRING_CHARS`.
+
+    Walks the tree without expanding it (each alias is counted each time it is used, as a
+    conversion would expand it) and stops at the first value over the budget, so it takes
+    at most :data:`MAX_NODES` steps.
+    """
+    problems: list[Problem] = []
+    count = 0
+    # (node, its line, its dotted path, the line of the top-level key it is under)
+    stack: list[tuple[Any, int | None, str, int | None]] = [(tree, 1, "", 1)]
+    while stack:
+        node, line, path, top = stack.pop()
+        count += 1
+        if count > MAX_NODES:
+            return [
+                Problem(
+                    name,
+                    top,
+                    path,
+                    f"the {what} holds more than {MAX_NODES} values once its YAML aliases (*name) "
+                    "are expanded (MAX_NODES); write the values out or use fewer aliases",
+                )
+            ]
+        if isinstance(node, dict):
+            lc = getattr(node, "lc", None)
+            for key, value in reversed(list(node.items())):
+                where = f"{path}.{key}" if path else str(key)
+                kline = _lc_line(lc, key, line)
+                if isinstance(key, str) and len(key) > MAX_STRING_CHARS:
+                    problems.append(_long_text(name, kline, path, "a key", len(key)))
+                    continue
+                stack.append((value, kline, where, top if path else kline))
+        elif isinstance(node, list):
+            lc = getattr(node, "lc", None)
+            for i in reversed(range(len(node))):
+                stack.append((node[i], _lc_line(lc, i, line), f"{path}[{i}]", top))
+        elif isinstance(node, str) and len(node) > MAX_STRING_CHARS:
+            problems.append(_long_text(name, line, path, "a text", len(node)))
+    return problems
+
+
+def _lc_line(lc: Any, key: Any, default: int | None) -> int | None:
+    try:
+        entry = lc.data[key]
+    except (AttributeError, KeyError, IndexError, TypeError):
+        return default
+    line = entry[2] if len(entry) > 2 and entry[2] is not None else entry[0]
+    return int(line) + 1
+
+
+def _long_text(name: str, line: int | None, path: str, what: str, n: int) -> Problem:
+    return Problem(
+        name,
+        line,
+        path,
+        f"{what} of {n} characters; at most {MAX_STRING_CHARS} are allowed (MAX_STRING_CHARS)",
+    )
+
+
+def plain(node: Any) -> Any:
+    """The YAML tree as plain dicts, lists, str, int, float and bool (for validation)."""
+    if isinstance(node, dict):
+        return {str(k): plain(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [plain(v) for v in node]
+    if hasattr(node, "__float__") and type(node).__name__ == "ScalarFloat":
+        return float(node)
+    if type(node).__name__ in ("ScalarInt", "HexInt", "OctalInt", "BinaryInt"):
+        return int(node)
+    if type(node).__name__ == "ScalarBoolean":
+        return bool(node)
+    if hasattr(node, "isoformat"):  # YAML dates/times: keep as text
+        return str(node)
+    if isinstance(node, str):
+        return str(node)
+    return node
+
+
+def line_of(tree: Any, loc: tuple[Any, ...]) -> int | None:
+    """Line (1-based) of the deepest node of ``loc`` present in the YAML tree."""
+    node, line = tree, None
+    for part in loc:
+        if isinstance(node, CommentedMap) and part in node:
+            kl, _, vl, _ = node.lc.data[part]
+            line = (vl if vl is not None else kl) + 1
+            node = node[part]
+        elif isinstance(node, CommentedSeq) and isinstance(part, int) and 0 <= part < len(node):
+            line = node.lc.data[part][0] + 1
+            node = node[part]
+        else:
+            break
+    if line is None and isinstance(tree, CommentedMap):
+        line = 1
+    return line
+
+
+def key_line(tree: Any, loc: tuple[Any, ...]) -> int | None:
+    """Line of the *key* at ``loc`` (for unknown keys)."""
+    parent = tree
+    for part in loc[:-1]:
+        try:
+            parent = parent[part]
+        except (KeyError, IndexError, TypeError):
+            return line_of(tree, loc)
+    if isinstance(parent, CommentedMap) and loc and loc[-1] in parent:
+        return parent.lc.data[loc[-1]][0] + 1
+    return line_of(tree, loc)
+
+
+def dotted(loc: tuple[Any, ...]) -> str:
+    """``("bridge", "spans", 1)`` → ``bridge.spans[1]``."""
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def node_at(tree: Any, loc: tuple[Any, ...]) -> Any:
+    """The node at ``loc`` in the tree, or ``None`` when there is none."""
+    node = tree
+    for part in loc:
+        try:
+            node = node[part]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return node
