@@ -16,15 +16,17 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from eurocheck.case import Case
 from eurocheck.checks.en1991_2 import DynamicFactor, SpanPhi
 from eurocheck.checks.finding import Finding
 from eurocheck.checks.rulefile import Rule
 from eurocheck.response import Modes, StaticEffects
+
+if TYPE_CHECKING:  # the echo reads a Case; the results model does not depend on the loader
+    from eurocheck.case import Case
 
 __all__ = [
     "RESULTS_KEYS",

@@ -31,7 +31,7 @@ def test_import_contracts_hold():
 def test_no_import_cycles():
     import grimp
 
-    graph = grimp.build_graph("eurocheck")
+    graph = grimp.build_graph("eurocheck", exclude_type_checking_imports=True)
     cycles = set()
     for a in graph.modules:
         for b in graph.find_modules_directly_imported_by(a):
