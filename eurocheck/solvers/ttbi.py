@@ -1,0 +1,527 @@
+"""Train–track–bridge interaction (TTBI) solver: coupled vehicle–track–bridge time integration
+with rigid wheel–rail contact (Arvidsson 2018, thesis Part A, §2.1.1, eqs. 2.2–2.6).
+
+Mechanics
+---------
+The wheelset DOFs are eliminated by the rigid-contact constraint (eq. 2.2): the wheel follows the
+rail at the contact point plus the irregularity, ``u_w = N u_T + r`` with its velocity and
+acceleration (``N'``, ``N''``: x-derivatives of the Hermite shape functions, constant speed v).
+The coupled system (eq. 2.3) is
+
+    [M_V 0; 0 M_S + M_w] ü + [C_V C_VT; C_TV C_S + C_w] u̇ + [K_V K_VT; K_TV K_S + K_w] u = f
+
+with, per wheelset on the rail, ``M_w = m_w NᵀN``, ``K_w = k_p NᵀN + c_p v NᵀN' + m_w v² NᵀN''``,
+``C_w = c_p NᵀN + 2 m_w v NᵀN'`` (eq. 2.4), ``K_VT = -k_p N_Vᵀ N - c_p v N_Vᵀ N'``,
+``K_TV = -k_p Nᵀ N_V``, ``C_VT = C_TVᵀ = -c_p N_Vᵀ N`` (eq. 2.5), and the loads
+``f_V = N_Vᵀ (k_p r + c_p v r')``, ``f_T = -Nᵀ (m_w g + m_w v² r'' + k_p r + c_p v r')`` (eq.
+2.6, upward positive, gravity included); ``S`` is the track–bridge subsystem of
+:mod:`eurocheck.track`. Off the running beam (before or after the modelled rail; for track
+``none``, off the bridge) a wheel runs on rigid ground: only its ``f_V`` remains.
+
+The contact force (compressive positive) is recovered from the wheelset's equation of motion:
+``Q = m_w (ü_w + g) + k_p (u_w - N_V u_V) + c_p (u̇_w - N_V u̇_V)``.
+
+Time integration: Newmark average acceleration (γ = 1/2, β = 1/4) with the matrices evaluated at
+the new time (as TTB-2D). The initial state is the static equilibrium of train, track and bridge
+under gravity at the start position (the ``K`` of that instant, velocities and accelerations
+zero — which satisfies the equation of motion exactly, so there is no start-up transient).
+
+Linear algebra
+--------------
+Only the wheel terms change from step to step, and they touch the vehicle DOFs and the four DOFs
+of each contact element. Two methods:
+
+``"woodbury"`` (default)
+    The effective matrix is ``A0 + U Wᵀ``: ``A0 = blockdiag(K_V + a0 M_V + a1 C_V,
+    K_S + a0 M_S + a1 C_S)`` is constant and factorised once (``scipy.sparse.linalg.splu`` for
+    the track–bridge block, a dense inverse for the small vehicle block); the wheel terms are a
+    rank-``2 n_wheels`` update (one column ``Nᵀ`` and one column ``N_Vᵀ`` per wheelset). Each
+    step costs one solve with ``A0`` plus a ``2 n_w`` capacitance system (Sherman–Morrison–
+    Woodbury). The columns ``A_S⁻¹ e_j`` of the rail DOFs under the wheels are computed once,
+    when a wheel first reaches them, and dropped behind the train.
+``"splu"``
+    The effective matrix is assembled and factorised afresh at every step (the TTB-2D
+    approach, with a sparse LU). For cross-checking and timing.
+
+Nothing of size DOFs × steps is stored: only the histories of the deck points, the contact
+forces and the vehicle accelerations.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from eurocheck.structure.beam import BeamModel
+from eurocheck.track.ballasted import BallastedTrack, build_ballasted_system
+from eurocheck.track.profiles import Profile
+from eurocheck.track.system import (
+    TrackBridgeSystem,
+    bare_bridge_system,
+    bridge_reference_frequencies,
+)
+from eurocheck.trains.vehicles import GRAVITY_M_S2, TrainMatrices, VehicleTrain
+
+__all__ = ["DEFAULT_APPROACH_M", "EXTRA_TRACK_SLEEPERS", "TTBIResult", "solve_ttbi"]
+
+#: Default distance of the first wheelset before the bridge at t = 0 with a modelled track [m]
+#: (TTB-2D ``Calc.Profile.minL_Approach = 30``).
+DEFAULT_APPROACH_M = 30.0
+#: Track modelled behind the last wheelset at the start and ahead of the first at the end, in
+#: sleeper spacings (TTB-2D ``Track.Rail.Options.num_add_sleepers = 10``).
+EXTRA_TRACK_SLEEPERS = 10
+
+GAMMA, BETA = 0.5, 0.25
+
+
+@dataclass
+class TTBIResult:
+    """Histories and peaks of one TTBI passage. Displacements upward positive [m].
+
+    Attributes
+    ----------
+    t_s
+        Time [s], ``n_t`` values from 0 with step ``dt``.
+    x_front_m
+        Position of the first wheelset from the start of the bridge [m].
+    points_m
+        Deck output points from the start of the bridge [m].
+    deck_disp_m, deck_acc_ms2
+        Deck displacement [m] and acceleration [m/s²] at the points, (n_t × n_points).
+    contact_force_n
+        Wheel–rail contact force of every wheelset, compressive positive [N], (n_t × n_wheels);
+        negative values are tension the rigid contact could not have (contact loss).
+    static_wheel_loads_n
+        Static wheelset loads on a rigid level track [N].
+    wheel_offsets_m
+        Offset of every wheelset behind the first [m].
+    body_names, body_acc_ms2
+        Bounce acceleration at the centre of every vehicle body [m/s²], (n_t × n_bodies).
+    info
+        Model and solver facts: DOFs, steps, dt, speed, method, wall times, damping.
+    """
+
+    t_s: np.ndarray
+    x_front_m: np.ndarray
+    points_m: np.ndarray
+    deck_disp_m: np.ndarray
+    deck_acc_ms2: np.ndarray
+    contact_force_n: np.ndarray
+    static_wheel_loads_n: np.ndarray
+    wheel_offsets_m: np.ndarray
+    body_names: tuple[str, ...]
+    body_acc_ms2: np.ndarray
+    info: dict = field(default_factory=dict)
+
+    @property
+    def deck_disp_min_m(self) -> np.ndarray:
+        """Largest downward deflection at every point (a negative number) [m]."""
+        return self.deck_disp_m.min(axis=0)
+
+    @property
+    def deck_acc_absmax_ms2(self) -> np.ndarray:
+        """Largest |acceleration| at every point [m/s²] (unfiltered)."""
+        return np.abs(self.deck_acc_ms2).max(axis=0)
+
+    @property
+    def car_body_acc_absmax_ms2(self) -> float:
+        """Largest |bounce acceleration| of the car bodies (bodies not named ``bogie``)."""
+        cols = [i for i, n in enumerate(self.body_names) if "bogie" not in n.split(":")[-1]]
+        return float(np.abs(self.body_acc_ms2[:, cols]).max()) if cols else math.nan
+
+    def peaks(self) -> dict[str, np.ndarray | float]:
+        """Peaks: deflection (downward positive) and |acceleration| per point, contact force
+        extremes per wheel [m, m/s², N]."""
+        return {
+            "deck_disp_max_m": -self.deck_disp_min_m,
+            "deck_acc_max_ms2": self.deck_acc_absmax_ms2,
+            "contact_force_min_n": self.contact_force_n.min(axis=0),
+            "contact_force_max_n": self.contact_force_n.max(axis=0),
+            "car_body_acc_max_ms2": self.car_body_acc_absmax_ms2,
+        }
+
+
+def _wheel_rows(
+    N0: np.ndarray,
+    N1: np.ndarray,
+    N2: np.ndarray,
+    v: float,
+    kp: np.ndarray,
+    cp: np.ndarray,
+    mw: np.ndarray,
+    a0: float,
+    a1: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Rows of the wheel terms of ``K + a0 M + a1 C`` (eqs. 2.4, 2.5): rail–rail ``Nᵀ g``,
+    rail–vehicle ``Nᵀ (a N_V)``, vehicle–rail ``N_Vᵀ h``. ``a0 = a1 = 0`` gives K."""
+    g = (
+        (kp + a1 * cp + a0 * mw)[:, None] * N0
+        + (v * (cp + 2 * a1 * mw))[:, None] * N1
+        + (mw * v * v)[:, None] * N2
+    )
+    a = -(kp + a1 * cp)
+    h = a[:, None] * N0 - (cp * v)[:, None] * N1
+    return g, a, h
+
+
+def _assemble_wheels(
+    n_v: int,
+    n: int,
+    dofs: np.ndarray,
+    N0: np.ndarray,
+    NV: np.ndarray,
+    g: np.ndarray,
+    a: np.ndarray,
+    h: np.ndarray,
+) -> sp.csc_matrix:
+    """The wheel terms as a sparse (n × n) matrix (structure DOFs offset by ``n_v``)."""
+    nw = dofs.shape[0]
+    if nw == 0:
+        return sp.csc_matrix((n, n))
+    d = dofs + n_v
+    vdofs = np.arange(n_v)
+    r_rr = np.repeat(d, 4, axis=1).ravel()
+    c_rr = np.tile(d, (1, 4)).ravel()
+    v_rr = (N0[:, :, None] * g[:, None, :]).ravel()
+    r_rv = np.repeat(d, n_v, axis=1).ravel()
+    c_rv = np.tile(vdofs, (nw, 4)).ravel()
+    v_rv = (N0[:, :, None] * (a[:, None] * NV)[:, None, :]).ravel()
+    r_vr = np.repeat(np.tile(vdofs, (nw, 1)), 4, axis=1).ravel()
+    c_vr = np.tile(d, (1, n_v)).ravel()
+    v_vr = (NV[:, :, None] * h[:, None, :]).ravel()
+    return sp.coo_matrix(
+        (
+            np.concatenate([v_rr, v_rv, v_vr]),
+            (np.concatenate([r_rr, r_rv, r_vr]), np.concatenate([c_rr, c_rv, c_vr])),
+        ),
+        shape=(n, n),
+    ).tocsc()
+
+
+class _ColumnCache:
+    """Columns ``A_S⁻¹ e_j`` of the factorised track–bridge block, computed on demand."""
+
+    def __init__(self, lu, n: int) -> None:
+        self.lu = lu
+        self.n = n
+        self.cols: dict[int, np.ndarray] = {}
+        self.computed = 0
+
+    def get(self, js: np.ndarray) -> np.ndarray:
+        missing = sorted({int(j) for j in js} - self.cols.keys())
+        if missing:
+            E = np.zeros((self.n, len(missing)))
+            E[missing, np.arange(len(missing))] = 1.0
+            X = self.lu.solve(E)
+            for k, j in enumerate(missing):
+                self.cols[j] = X[:, k].copy()
+            self.computed += len(missing)
+        return np.stack([self.cols[int(j)] for j in js], axis=1)
+
+    def drop_below(self, node_of: np.ndarray, node_min: int) -> None:
+        for j in [j for j in self.cols if 0 <= node_of[j] < node_min]:
+            del self.cols[j]
+
+
+def solve_ttbi(
+    bridge: BeamModel,
+    train: VehicleTrain,
+    speed_ms: float,
+    *,
+    bridge_damping_ratio: float,
+    dt_s: float = 1e-3,
+    track: BallastedTrack | None = None,
+    x_start_m: float | None = None,
+    x_end_m: float | None = None,
+    track_before_m: float | None = None,
+    track_after_m: float | None = None,
+    profile: Profile | None = None,
+    points_m: Sequence[float] | None = None,
+    method: str = "woodbury",
+    gravity_m_s2: float = GRAVITY_M_S2,
+    reference_frequencies_hz: tuple[float, float] | None = None,
+) -> TTBIResult:
+    """One passage of a train over the bridge with vehicle–track–bridge interaction: rigid
+    wheel–rail contact, thesis §2.1.1 eqs. (2.2)–(2.6), Newmark average acceleration.
+
+    Parameters
+    ----------
+    bridge
+        The bridge beam (``eurocheck.structure.beam.build_beam``); x = 0 at its start.
+    train
+        The vehicles and their positions (:class:`eurocheck.trains.vehicles.VehicleTrain`).
+    speed_ms
+        Constant train speed [m/s] (> 0).
+    bridge_damping_ratio
+        Rayleigh damping ratio of the bridge at its first two bending modes [-].
+    dt_s
+        Time step [s] (TTB-2D: 1/(2·500 Hz) = 1 ms).
+    track
+        Ballasted track parameters (e.g. ``BallastedTrack.zhai_2004()``), or ``None``: the
+        wheels run directly on the bridge beam and on rigid ground off it.
+    x_start_m
+        Position of the first wheelset at t = 0 from the bridge start [m]. Default 0 without a
+        track (the train enters at t = 0) and ``-DEFAULT_APPROACH_M`` with one.
+    x_end_m
+        Position of the first wheelset at the last step [m]; default: the last wheelset at
+        the end of the bridge.
+    track_before_m, track_after_m
+        Track modelled before the bridge start and after its end [m]. Default: the whole
+        train on the track at the start and at the end, plus ``EXTRA_TRACK_SLEEPERS`` sleeper
+        spacings.
+    profile
+        Vertical rail irregularity (``eurocheck.track.profiles``), ``None`` = smooth.
+    points_m
+        Deck output points [m]; default the middle of every span.
+    method
+        ``"woodbury"`` (constant factorisation + low-rank wheel update) or ``"splu"``
+        (refactorise every step).
+    gravity_m_s2
+        Gravitational acceleration [m/s²].
+    reference_frequencies_hz
+        Rayleigh reference frequencies [Hz]; default the first two of the bare bridge.
+
+    Returns
+    -------
+    TTBIResult
+
+    Raises
+    ------
+    ValueError
+        For a non-positive speed or time step, an unknown method, or (with a track) a wheelset
+        leaving the modelled rail.
+    """
+    t_wall0 = time.perf_counter()
+    v = float(speed_ms)
+    if not v > 0 or not dt_s > 0:
+        raise ValueError("speed and time step must be positive")
+    if method not in ("woodbury", "splu"):
+        raise ValueError(f"method must be 'woodbury' or 'splu', got {method!r}")
+    L = bridge.length_m
+    train_len = train.length_m
+    x0 = (0.0 if track is None else -DEFAULT_APPROACH_M) if x_start_m is None else x_start_m
+    x1 = L + train_len if x_end_m is None else x_end_m
+    if not x1 > x0:
+        raise ValueError("x_end_m must be beyond x_start_m")
+    freqs = reference_frequencies_hz or bridge_reference_frequencies(bridge)
+
+    if track is None:
+        S: TrackBridgeSystem = bare_bridge_system(bridge, bridge_damping_ratio, freqs)
+    else:
+        extra = EXTRA_TRACK_SLEEPERS * track.sleeper_spacing_m
+        before = max(0.0, -x0 + train_len + extra) if track_before_m is None else track_before_m
+        after = max(0.0, x1 - L + extra) if track_after_m is None else track_after_m
+        S = build_ballasted_system(bridge, bridge_damping_ratio, track, before, after, freqs)
+        if x0 - train_len < S.rail.start_m - 1e-9 or x1 > S.rail.end_m + 1e-9:
+            raise ValueError(
+                f"the train leaves the modelled track ({S.rail.start_m:.2f}..{S.rail.end_m:.2f}"
+                f" m); lengthen track_before_m / track_after_m"
+            )
+    tm: TrainMatrices = train.matrices(gravity_m_s2)
+    nV, nS = tm.n_dofs, S.n_dofs
+    n = nV + nS
+    nw = tm.n_wheels
+    kp, cp, mw = tm.kp_n_m, tm.cp_ns_m, tm.wheel_mass_kg
+    NV = tm.wheel_rows
+    offs = tm.wheel_offsets_m
+
+    n_steps = math.ceil((x1 - x0) / (v * dt_s) - 1e-9)
+    t = dt_s * np.arange(n_steps + 1)
+    xf = x0 + v * t
+    pts = (
+        0.5 * (bridge.span_bounds_m[:-1] + bridge.span_bounds_m[1:])
+        if points_m is None
+        else np.asarray(points_m, dtype=float)
+    )
+    Pb = S.bridge_interpolation(pts)
+
+    a0 = 1.0 / (BETA * dt_s**2)
+    a1 = GAMMA / (BETA * dt_s)
+    a2 = 1.0 / (BETA * dt_s)
+    a3 = 1.0 / (2 * BETA) - 1.0
+    b2 = GAMMA / BETA - 1.0
+    b3 = dt_s * (GAMMA / (2 * BETA) - 1.0)
+
+    def wheels_at(k: int):
+        xw = xf[k] - offs
+        on = S.rail.on_beam(xw)
+        dofs, N0, N1, N2 = S.rail.shape(xw)
+        N0[~on] = N1[~on] = N2[~on] = 0.0
+        if profile is None:
+            r = r1 = r2 = np.zeros(nw)
+        else:
+            r, r1, r2 = (np.asarray(q, dtype=float) for q in profile.evaluate(xw))
+        return on, dofs, N0, N1, N2, r, r1, r2
+
+    fV_const = tm.gravity_n
+
+    def loads(N0, r, r1, r2):
+        """Wheel loads of eq. (2.6) (gravity of the wheelsets included): per-wheel rail
+        coefficient (times N) and the vehicle load vector."""
+        fT = -(mw * gravity_m_s2 + mw * v * v * r2 + kp * r + cp * v * r1)
+        fV = fV_const + NV.T @ (kp * r + cp * v * r1)
+        return fT, fV
+
+    # ---- Static equilibrium at the start (eq. 2.3 with ü = u̇ = 0) ----
+    on, dofs, N0, N1, N2, r, r1, r2 = wheels_at(0)
+    g, a, h = _wheel_rows(N0, N1, N2, v, kp, cp, mw, 0.0, 0.0)
+    K0 = sp.block_diag((sp.csc_matrix(tm.K), S.K), format="csc") + _assemble_wheels(
+        nV, n, dofs[on], N0[on], NV[on], g[on], a[on], h[on]
+    )
+    fT, fV = loads(N0, r, r1, r2)
+    F = np.zeros(n)
+    F[:nV] = fV
+    np.add.at(F, nV + dofs, N0 * fT[:, None])
+    t_f0 = time.perf_counter()
+    u = spla.splu(K0, permc_spec="COLAMD").solve(F)
+    vel = np.zeros(n)
+    acc = np.zeros(n)
+
+    # ---- Constant effective matrix ----
+    AV = tm.K + a0 * tm.M + a1 * tm.C
+    AS = (S.K + a0 * S.M + a1 * S.C).tocsc()
+    lu = spla.splu(AS, permc_spec="MMD_AT_PLUS_A")
+    t_fact = time.perf_counter() - t_f0
+    AVinv = np.linalg.inv(AV)
+    AVinvNVt = AVinv @ NV.T  # (nV × nw)
+    NVAinvNVt = NV @ AVinvNVt  # (nw × nw)
+    A0_full = sp.block_diag((sp.csc_matrix(AV), AS), format="csc") if method == "splu" else None
+    MV, CV = tm.M, tm.C
+    MS, CS = S.M.tocsr(), S.C.tocsr()
+    cache = _ColumnCache(lu, nS)
+    node_of = np.full(nS, -1, dtype=int)
+    rail_full = np.nonzero(S.rail.dof_index >= 0)[0]
+    node_of[S.rail.dof_index[rail_full]] = rail_full // 2
+
+    # ---- Histories ----
+    n_t = n_steps + 1
+    disp_h = np.empty((n_t, pts.size))
+    acc_h = np.empty((n_t, pts.size))
+    Q_h = np.empty((n_t, nw))
+    body_dofs = np.concatenate(tm.body_bounce_dofs)
+    body_names = tuple(tm.dof_names[i].removesuffix(" bounce") for i in body_dofs)
+    body_h = np.empty((n_t, body_dofs.size))
+
+    def record(k, u, vel, acc, dofs, N0, N1, N2, r, r1, r2):
+        uS, vS, aS = u[nV:], vel[nV:], acc[nV:]
+        disp_h[k] = Pb @ uS
+        acc_h[k] = Pb @ aS
+        ue, ve, ae = uS[dofs], vS[dofs], aS[dofs]
+        uw = np.einsum("ij,ij->i", N0, ue) + r
+        uwd = np.einsum("ij,ij->i", N0, ve) + v * np.einsum("ij,ij->i", N1, ue) + v * r1
+        uwdd = (
+            np.einsum("ij,ij->i", N0, ae)
+            + 2 * v * np.einsum("ij,ij->i", N1, ve)
+            + v * v * np.einsum("ij,ij->i", N2, ue)
+            + v * v * r2
+        )
+        Q_h[k] = (
+            mw * (uwdd + gravity_m_s2)
+            + kp * (uw - NV @ u[:nV])
+            + cp * (uwd - NV @ vel[:nV])
+        )
+        body_h[k] = acc[body_dofs]
+
+    record(0, u, vel, acc, dofs, N0, N1, N2, r, r1, r2)
+
+    t_loop0 = time.perf_counter()
+    for k in range(1, n_t):
+        A = a0 * u + a2 * vel + a3 * acc
+        B = a1 * u + b2 * vel + b3 * acc
+        on, dofs, N0, N1, N2, r, r1, r2 = wheels_at(k)
+        fT, fV = loads(N0, r, r1, r2)
+        AT, BT = A[nV:], B[nV:]
+        BVw = NV @ B[:nV]
+        Ae, Be = AT[dofs], BT[dofs]
+        # rail coefficient of every wheel: M_w A + C_w B + C_TV B_V + f_T (all times Nᵀ)
+        coef = (
+            mw * np.einsum("ij,ij->i", N0, Ae)
+            + np.einsum("ij,ij->i", cp[:, None] * N0 + (2 * mw * v)[:, None] * N1, Be)
+            - cp * BVw
+            + fT
+        )
+        b = np.empty(n)
+        b[:nV] = fV + MV @ A[:nV] + CV @ B[:nV] - NV.T @ (cp * np.einsum("ij,ij->i", N0, Be))
+        b[nV:] = MS @ AT + CS @ BT
+        np.add.at(b, nV + dofs, N0 * coef[:, None])
+        g, a, h = _wheel_rows(N0, N1, N2, v, kp, cp, mw, a0, a1)
+        if method == "splu":
+            Aeff = A0_full + _assemble_wheels(nV, n, dofs[on], N0[on], NV[on], g[on], a[on], h[on])
+            u_new = spla.splu(Aeff.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(b)
+        else:
+            yV = AVinv @ b[:nV]
+            yS = lu.solve(b[nV:])
+            act = np.nonzero(on)[0]
+            na = act.size
+            if na:
+                D = dofs[act].ravel()
+                Gd = cache.get(D)  # (nS × 4na)
+                Gdd = Gd[D, :]
+                NT = np.zeros((4 * na, na))
+                NT[np.arange(4 * na), np.repeat(np.arange(na), 4)] = N0[act].ravel()
+                Grow = np.zeros((na, 4 * na))
+                Grow[np.repeat(np.arange(na), 4), np.arange(4 * na)] = g[act].ravel()
+                Hrow = np.zeros((na, 4 * na))
+                Hrow[np.repeat(np.arange(na), 4), np.arange(4 * na)] = h[act].ravel()
+                ZrD = Gdd @ NT
+                cap = np.eye(2 * na)
+                cap[:na, :na] += Grow @ ZrD
+                cap[:na, na:] = a[act][:, None] * NVAinvNVt[np.ix_(act, act)]
+                cap[na:, :na] = Hrow @ ZrD
+                yD = yS[D]
+                rhs = np.concatenate(
+                    [a[act] * (NV[act] @ yV) + Grow @ yD, Hrow @ yD]
+                )
+                sol = np.linalg.solve(cap, rhs)
+                yV = yV - AVinvNVt[:, act] @ sol[na:]
+                yS = yS - Gd @ (NT @ sol[:na])
+            u_new = np.concatenate([yV, yS])
+            if k % 256 == 0 and na:
+                cache.drop_below(node_of, int(node_of[dofs[act].min()]) - 2)
+        vel = a1 * u_new - B
+        acc = a0 * u_new - A
+        u = u_new
+        record(k, u, vel, acc, dofs, N0, N1, N2, r, r1, r2)
+    t_loop = time.perf_counter() - t_loop0
+
+    info = {
+        "method": method,
+        "speed_ms": v,
+        "dt_s": dt_s,
+        "n_steps": n_steps,
+        "n_dofs": n,
+        "n_vehicle_dofs": nV,
+        "n_track_bridge_dofs": nS,
+        "n_wheels": nw,
+        "counts": dict(S.counts),
+        "track": S.kind,
+        "bridge_rayleigh": S.info.get("bridge_rayleigh"),
+        "rail_rayleigh": S.info.get("rail_rayleigh"),
+        "reference_frequencies_hz": freqs,
+        "x_start_m": x0,
+        "x_end_m": x1,
+        "rail_extent_m": (S.rail.start_m, S.rail.end_m),
+        "factorisation_s": t_fact,
+        "loop_s": t_loop,
+        "columns_computed": cache.computed,
+        "wall_s": time.perf_counter() - t_wall0,
+    }
+    return TTBIResult(
+        t_s=t,
+        x_front_m=xf,
+        points_m=pts,
+        deck_disp_m=disp_h,
+        deck_acc_ms2=acc_h,
+        contact_force_n=Q_h,
+        static_wheel_loads_n=tm.static_wheel_loads_n,
+        wheel_offsets_m=offs,
+        body_names=body_names,
+        body_acc_ms2=body_h,
+        info=info,
+    )

@@ -1,0 +1,198 @@
+"""The assembled track–bridge subsystem of a TTBI model (thesis eq. 2.3, blocks ``T`` and ``B``)
+and the pieces every track type shares: Rayleigh damping and the running beam the wheels ride on.
+
+The DOFs of the system are numbered: the running beam (rail, or the bridge itself without a
+track) first, then the other track DOFs, then the bridge. Constrained DOFs (rigid supports) are
+removed; a full-DOF index of the running beam or the bridge maps to ``-1`` where it is
+constrained.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from eurocheck.structure.beam import BeamModel, hermite
+from eurocheck.structure.modal import modal_analysis
+
+__all__ = [
+    "RunningBeam",
+    "TrackBridgeSystem",
+    "bare_bridge_system",
+    "bridge_reference_frequencies",
+    "rayleigh_coefficients",
+]
+
+
+def rayleigh_coefficients(zeta: float, f1_hz: float, f2_hz: float) -> tuple[float, float]:
+    """Rayleigh damping ``C = alpha M + beta K`` with the damping ratio ``zeta`` at the two
+    frequencies ``f1_hz`` and ``f2_hz`` (thesis §2.5; TTB-2D ``B24_BeamDamping``).
+
+    Returns
+    -------
+    (alpha [1/s], beta [s])
+    """
+    w1, w2 = 2 * math.pi * f1_hz, 2 * math.pi * f2_hz
+    if not (w2 > w1 > 0):
+        raise ValueError("need 0 < f1 < f2")
+    return 2 * zeta * w1 * w2 / (w1 + w2), 2 * zeta / (w1 + w2)
+
+
+def bridge_reference_frequencies(bridge: BeamModel) -> tuple[float, float]:
+    """The first two natural frequencies of the bare bridge beam [Hz] (the Rayleigh reference
+    modes: for a beam model these are its first two bending modes)."""
+    f = modal_analysis(bridge, n_modes=2).frequencies_hz
+    return float(f[0]), float(f[1])
+
+
+@dataclass
+class RunningBeam:
+    """The Euler–Bernoulli beam the wheels run on (the rail, or the bridge without a track).
+
+    Attributes
+    ----------
+    x_m
+        Node coordinates from the start of the bridge [m] (negative before the bridge).
+    element_lengths_m
+        Element lengths [m].
+    dof_index
+        System index of every full DOF ``2 i`` (w) / ``2 i + 1`` (theta) of node i; -1 where
+        constrained.
+    """
+
+    x_m: np.ndarray
+    element_lengths_m: np.ndarray
+    dof_index: np.ndarray
+
+    @property
+    def start_m(self) -> float:
+        return float(self.x_m[0])
+
+    @property
+    def end_m(self) -> float:
+        return float(self.x_m[-1])
+
+    def on_beam(self, x_m: np.ndarray) -> np.ndarray:
+        """True where the positions lie on the beam (the ends included)."""
+        x = np.asarray(x_m, dtype=float)
+        tol = 1e-9 * max(1.0, abs(self.end_m), abs(self.start_m))
+        return (x >= self.start_m - tol) & (x <= self.end_m + tol)
+
+    def shape(self, x_m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Hermite shape functions at positions on the beam (thesis eq. 2.2: N, N', N'').
+
+        Returns
+        -------
+        (dofs, N, N1, N2)
+            System DOF indices (n × 4; a constrained DOF gets index 0 and zero coefficients)
+            and the shape functions and their first and second x-derivatives (n × 4).
+        """
+        x = np.clip(np.asarray(x_m, dtype=float), self.start_m, self.end_m)
+        e = np.clip(np.searchsorted(self.x_m, x, side="right") - 1, 0, self.x_m.size - 2)
+        s = np.clip(x - self.x_m[e], 0.0, self.element_lengths_m[e])
+        h = self.element_lengths_m[e]
+        full = np.stack([2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3], axis=-1)
+        idx = self.dof_index[full]
+        keep = idx >= 0
+        n0, n1, n2 = (np.where(keep, hermite(s, h, d), 0.0) for d in (0, 1, 2))
+        return np.where(keep, idx, 0), n0, n1, n2
+
+    def interpolation(self, x_m: np.ndarray, n_dofs: int) -> sp.csr_matrix:
+        """Sparse (len(x) × n_dofs) matrix giving the beam displacement at ``x_m``."""
+        dofs, n0, _, _ = self.shape(x_m)
+        rows = np.repeat(np.arange(dofs.shape[0]), 4)
+        return sp.csr_matrix((n0.ravel(), (rows, dofs.ravel())), shape=(dofs.shape[0], n_dofs))
+
+
+@dataclass
+class TrackBridgeSystem:
+    """M, C, K of the track–bridge subsystem (free DOFs), sparse CSC, symmetric.
+
+    Attributes
+    ----------
+    M, C, K
+        Mass [kg], damping [N·s/m], stiffness [N/m] (with the matching units on rotations).
+    rail
+        The running beam (wheel–rail contact, thesis eq. 2.2).
+    bridge
+        The bridge beam model.
+    bridge_dof_index
+        System index of every full DOF of the bridge (-1 constrained).
+    kind
+        ``"none"`` or ``"ballasted"``.
+    counts
+        Number of DOFs per component (rail, sleepers, ballast, bridge).
+    info
+        Parameters used (damping coefficients, sleeper spacing, sources).
+    """
+
+    M: sp.csc_matrix
+    C: sp.csc_matrix
+    K: sp.csc_matrix
+    rail: RunningBeam
+    bridge: BeamModel
+    bridge_dof_index: np.ndarray
+    kind: str
+    counts: dict[str, int] = field(default_factory=dict)
+    info: dict = field(default_factory=dict)
+
+    @property
+    def n_dofs(self) -> int:
+        return int(self.K.shape[0])
+
+    def bridge_interpolation(self, x_m: np.ndarray) -> sp.csr_matrix:
+        """Sparse (len(x) × n_dofs) matrix giving the deck displacement at ``x_m`` (bridge
+        coordinates, 0..L) from the system DOF vector."""
+        N = self.bridge.interpolation_matrix(np.asarray(x_m, dtype=float)).tocoo()
+        idx = self.bridge_dof_index[N.col]
+        keep = idx >= 0
+        return sp.csr_matrix(
+            (N.data[keep], (N.row[keep], idx[keep])), shape=(N.shape[0], self.n_dofs)
+        )
+
+
+def bare_bridge_system(
+    bridge: BeamModel,
+    damping_ratio: float,
+    reference_frequencies_hz: tuple[float, float] | None = None,
+) -> TrackBridgeSystem:
+    """No track: the wheels run directly on the bridge beam (track ``none``); off the bridge
+    they run on rigid ground.
+
+    Parameters
+    ----------
+    bridge
+        The bridge beam (``eurocheck.structure.beam.build_beam``).
+    damping_ratio
+        Rayleigh damping ratio of the bridge at the reference frequencies [-].
+    reference_frequencies_hz
+        Default: the first two natural frequencies of the bridge.
+
+    Returns
+    -------
+    TrackBridgeSystem
+    """
+    f1, f2 = reference_frequencies_hz or bridge_reference_frequencies(bridge)
+    alpha, beta = rayleigh_coefficients(damping_ratio, f1, f2)
+    index = np.full(2 * bridge.n_nodes, -1, dtype=int)
+    index[bridge.free_dofs] = np.arange(bridge.n_dofs)
+    C = (alpha * bridge.M + beta * bridge.K).tocsc()
+    rail = RunningBeam(bridge.x_m.copy(), bridge.element_lengths_m.copy(), index)
+    return TrackBridgeSystem(
+        M=bridge.M.tocsc(),
+        C=C,
+        K=bridge.K.tocsc(),
+        rail=rail,
+        bridge=bridge,
+        bridge_dof_index=index,
+        kind="none",
+        counts={"bridge": bridge.n_dofs},
+        info={
+            "bridge_rayleigh": (alpha, beta),
+            "reference_frequencies_hz": (f1, f2),
+            "bridge_damping_ratio": damping_ratio,
+        },
+    )
