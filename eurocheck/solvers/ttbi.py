@@ -57,6 +57,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from scipy.linalg import lapack
+from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from eurocheck.structure.beam import BeamModel
 from eurocheck.track.ballasted import BallastedTrack, build_ballasted_system
@@ -204,29 +206,78 @@ def _assemble_wheels(
     ).tocsc()
 
 
-class _ColumnCache:
-    """Columns ``A_S⁻¹ e_j`` of the factorised track–bridge block, computed on demand."""
+class _SymmetricSolver:
+    """Solver for the constant SPD track–bridge block: banded Cholesky (LAPACK ``dpbtrf`` /
+    ``dpbtrs``) after a reverse Cuthill–McKee reordering — the track–bridge system is banded
+    along the track, so this is several times faster per solve than a general sparse LU —
+    or ``splu`` when the reordered bandwidth is large or the matrix is not positive definite."""
 
-    def __init__(self, lu, n: int) -> None:
-        self.lu = lu
+    MAX_BANDWIDTH = 400
+
+    def __init__(self, A: sp.csc_matrix) -> None:
+        n = A.shape[0]
+        self.perm = reverse_cuthill_mckee(A.tocsr(), symmetric_mode=True)
+        Ap = A[self.perm][:, self.perm].tocoo()
+        bw = int(np.abs(Ap.row - Ap.col).max()) if Ap.nnz else 0
+        self.banded = False
+        if bw <= self.MAX_BANDWIDTH:
+            ab = np.zeros((bw + 1, n))
+            up = Ap.row <= Ap.col
+            ab[bw + Ap.row[up] - Ap.col[up], Ap.col[up]] = Ap.data[up]
+            c, info = lapack.dpbtrf(ab, lower=0)
+            if info == 0:
+                self.chol = c
+                self.banded = True
+                self.inv = np.empty(n, dtype=int)
+                self.inv[self.perm] = np.arange(n)
+        if not self.banded:
+            self.lu = spla.splu(A.tocsc(), permc_spec="COLAMD")
+        self.bandwidth = bw
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        if not self.banded:
+            return self.lu.solve(b)
+        x, info = lapack.dpbtrs(self.chol, b[self.perm], lower=0)
+        if info != 0:
+            raise RuntimeError(f"LAPACK dpbtrs failed (info {info})")
+        return x[self.inv]
+
+
+class _ColumnCache:
+    """Columns ``A_S⁻¹ e_j`` of the factorised track–bridge block, computed on demand (in
+    batches, when a wheel first reaches a rail DOF) and kept in one array."""
+
+    def __init__(self, solver: _SymmetricSolver, n: int) -> None:
+        self.solver = solver
         self.n = n
-        self.cols: dict[int, np.ndarray] = {}
+        self.slot = np.full(n, -1, dtype=int)
+        self.store = np.empty((64, n))
+        self.free: list[int] = list(range(63, -1, -1))
         self.computed = 0
 
     def get(self, js: np.ndarray) -> np.ndarray:
-        missing = sorted({int(j) for j in js} - self.cols.keys())
-        if missing:
-            E = np.zeros((self.n, len(missing)))
-            E[missing, np.arange(len(missing))] = 1.0
-            X = self.lu.solve(E)
-            for k, j in enumerate(missing):
-                self.cols[j] = X[:, k].copy()
-            self.computed += len(missing)
-        return np.stack([self.cols[int(j)] for j in js], axis=1)
+        """(len(js) × n): row k is the column for DOF js[k]."""
+        miss = np.unique(js[self.slot[js] < 0])
+        if miss.size:
+            while len(self.free) < miss.size:
+                old = self.store.shape[0]
+                self.store = np.vstack([self.store, np.empty((old, self.n))])
+                self.free += list(range(2 * old - 1, old - 1, -1))
+            E = np.zeros((self.n, miss.size))
+            E[miss, np.arange(miss.size)] = 1.0
+            X = self.solver.solve(E)
+            for k, j in enumerate(miss):
+                sl = self.free.pop()
+                self.store[sl] = X[:, k]
+                self.slot[j] = sl
+            self.computed += int(miss.size)
+        return self.store[self.slot[js]]
 
     def drop_below(self, node_of: np.ndarray, node_min: int) -> None:
-        for j in [j for j in self.cols if 0 <= node_of[j] < node_min]:
-            del self.cols[j]
+        """Free the columns of rail DOFs behind node ``node_min`` (the train has passed)."""
+        js = np.nonzero((self.slot >= 0) & (node_of >= 0) & (node_of < node_min))[0]
+        self.free += self.slot[js].tolist()
+        self.slot[js] = -1
 
 
 def solve_ttbi(
@@ -386,7 +437,7 @@ def solve_ttbi(
     # ---- Constant effective matrix ----
     AV = tm.K + a0 * tm.M + a1 * tm.C
     AS = (S.K + a0 * S.M + a1 * S.C).tocsc()
-    lu = spla.splu(AS, permc_spec="MMD_AT_PLUS_A")
+    solver = _SymmetricSolver(AS)
     t_fact = time.perf_counter() - t_f0
     AVinv = np.linalg.inv(AV)
     AVinvNVt = AVinv @ NV.T  # (nV × nw)
@@ -394,7 +445,7 @@ def solve_ttbi(
     A0_full = sp.block_diag((sp.csc_matrix(AV), AS), format="csc") if method == "splu" else None
     MV, CV = tm.M, tm.C
     MS, CS = S.M.tocsr(), S.C.tocsr()
-    cache = _ColumnCache(lu, nS)
+    cache = _ColumnCache(solver, nS)
     node_of = np.full(nS, -1, dtype=int)
     rail_full = np.nonzero(S.rail.dof_index >= 0)[0]
     node_of[S.rail.dof_index[rail_full]] = rail_full // 2
@@ -456,13 +507,13 @@ def solve_ttbi(
             u_new = spla.splu(Aeff.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(b)
         else:
             yV = AVinv @ b[:nV]
-            yS = lu.solve(b[nV:])
+            yS = solver.solve(b[nV:])
             act = np.nonzero(on)[0]
             na = act.size
             if na:
                 D = dofs[act].ravel()
-                Gd = cache.get(D)  # (nS × 4na)
-                Gdd = Gd[D, :]
+                GdT = cache.get(D)  # (4na × nS): rows A_S⁻¹ e_j (A_S symmetric)
+                Gdd = GdT[:, D]
                 NT = np.zeros((4 * na, na))
                 NT[np.arange(4 * na), np.repeat(np.arange(na), 4)] = N0[act].ravel()
                 Grow = np.zeros((na, 4 * na))
@@ -480,7 +531,7 @@ def solve_ttbi(
                 )
                 sol = np.linalg.solve(cap, rhs)
                 yV = yV - AVinvNVt[:, act] @ sol[na:]
-                yS = yS - Gd @ (NT @ sol[:na])
+                yS = yS - (NT @ sol[:na]) @ GdT
             u_new = np.concatenate([yV, yS])
             if k % 256 == 0 and na:
                 cache.drop_below(node_of, int(node_of[dofs[act].min()]) - 2)
@@ -510,6 +561,8 @@ def solve_ttbi(
         "factorisation_s": t_fact,
         "loop_s": t_loop,
         "columns_computed": cache.computed,
+        "banded_cholesky": solver.banded,
+        "bandwidth": solver.bandwidth,
         "wall_s": time.perf_counter() - t_wall0,
     }
     return TTBIResult(

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from eurocheck.structure.beam import BeamModel, hermite
+from eurocheck.structure.beam import BeamModel
 from eurocheck.structure.modal import modal_analysis
 
 __all__ = [
@@ -94,10 +94,27 @@ class RunningBeam:
         e = np.clip(np.searchsorted(self.x_m, x, side="right") - 1, 0, self.x_m.size - 2)
         s = np.clip(x - self.x_m[e], 0.0, self.element_lengths_m[e])
         h = self.element_lengths_m[e]
-        full = np.stack([2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3], axis=-1)
-        idx = self.dof_index[full]
+        idx = self.dof_index[(2 * e)[:, None] + np.arange(4)]
         keep = idx >= 0
-        n0, n1, n2 = (np.where(keep, hermite(s, h, d), 0.0) for d in (0, 1, 2))
+        # Hermite cubics and their first two x-derivatives (as beam.hermite), in one pass.
+        xi = s / h
+        xi2 = xi * xi
+        n0 = np.empty((x.size, 4))
+        n1 = np.empty((x.size, 4))
+        n2 = np.empty((x.size, 4))
+        n0[:, 0] = 1 - 3 * xi2 + 2 * xi2 * xi
+        n0[:, 1] = h * (xi - 2 * xi2 + xi2 * xi)
+        n0[:, 2] = 3 * xi2 - 2 * xi2 * xi
+        n0[:, 3] = h * (xi2 * xi - xi2)
+        n1[:, 0] = (6 * xi2 - 6 * xi) / h
+        n1[:, 1] = 1 - 4 * xi + 3 * xi2
+        n1[:, 2] = -n1[:, 0]
+        n1[:, 3] = 3 * xi2 - 2 * xi
+        n2[:, 0] = (12 * xi - 6) / (h * h)
+        n2[:, 1] = (6 * xi - 4) / h
+        n2[:, 2] = -n2[:, 0]
+        n2[:, 3] = (6 * xi - 2) / h
+        n0[~keep] = n1[~keep] = n2[~keep] = 0.0
         return np.where(keep, idx, 0), n0, n1, n2
 
     def interpolation(self, x_m: np.ndarray, n_dofs: int) -> sp.csr_matrix:
