@@ -13,13 +13,14 @@ The coupled system (eq. 2.3) is
 with, per wheelset on the rail, ``M_w = m_w NᵀN``, ``K_w = k_p NᵀN + c_p v NᵀN' + m_w v² NᵀN''``,
 ``C_w = c_p NᵀN + 2 m_w v NᵀN'`` (eq. 2.4), ``K_VT = -k_p N_Vᵀ N - c_p v N_Vᵀ N'``,
 ``K_TV = -k_p Nᵀ N_V``, ``C_VT = C_TVᵀ = -c_p N_Vᵀ N`` (eq. 2.5), and the loads
-``f_V = N_Vᵀ (k_p r + c_p v r')``, ``f_T = -Nᵀ (m_w g + m_w v² r'' + k_p r + c_p v r')`` (eq.
-2.6, upward positive, gravity included); ``S`` is the track–bridge subsystem of
+``f_V = N_Vᵀ (k_p r + c_p v r')``, ``f_T = -Nᵀ (m_w g + F + m_w v² r'' + k_p r + c_p v r')``
+(eq. 2.6, upward positive, gravity included; ``F`` a constant force applied on the wheelset,
+non-zero only for the wheel model of thesis Figure 2.5 (d)); ``S`` is the track–bridge subsystem of
 :mod:`eurocheck.track`. Off the running beam (before or after the modelled rail; for track
 ``none``, off the bridge) a wheel runs on rigid ground: only its ``f_V`` remains.
 
 The contact force (compressive positive) is recovered from the wheelset's equation of motion:
-``Q = m_w (ü_w + g) + k_p (u_w - N_V u_V) + c_p (u̇_w - N_V u̇_V)``.
+``Q = m_w (ü_w + g) + F + k_p (u_w - N_V u_V) + c_p (u̇_w - N_V u̇_V)``.
 
 Time integration: Newmark average acceleration (γ = 1/2, β = 1/4) with the matrices evaluated at
 the new time (as TTB-2D). The initial state is the static equilibrium of train, track and bridge
@@ -378,7 +379,7 @@ def solve_ttbi(
     nV, nS = tm.n_dofs, S.n_dofs
     n = nV + nS
     nw = tm.n_wheels
-    kp, cp, mw = tm.kp_n_m, tm.cp_ns_m, tm.wheel_mass_kg
+    kp, cp, mw, fw = tm.kp_n_m, tm.cp_ns_m, tm.wheel_mass_kg, tm.applied_loads_n
     NV = tm.wheel_rows
     offs = tm.wheel_offsets_m
 
@@ -415,7 +416,7 @@ def solve_ttbi(
     def loads(N0, r, r1, r2):
         """Wheel loads of eq. (2.6) (gravity of the wheelsets included): per-wheel rail
         coefficient (times N) and the vehicle load vector."""
-        fT = -(mw * gravity_m_s2 + mw * v * v * r2 + kp * r + cp * v * r1)
+        fT = -(mw * gravity_m_s2 + fw + mw * v * v * r2 + kp * r + cp * v * r1)
         fV = fV_const + NV.T @ (kp * r + cp * v * r1)
         return fT, fV
 
@@ -439,7 +440,7 @@ def solve_ttbi(
     AS = (S.K + a0 * S.M + a1 * S.C).tocsc()
     solver = _SymmetricSolver(AS)
     t_fact = time.perf_counter() - t_f0
-    AVinv = np.linalg.inv(AV)
+    AVinv = np.linalg.inv(AV) if nV else np.zeros((0, 0))
     AVinvNVt = AVinv @ NV.T  # (nV × nw)
     NVAinvNVt = NV @ AVinvNVt  # (nw × nw)
     A0_full = sp.block_diag((sp.csc_matrix(AV), AS), format="csc") if method == "splu" else None
@@ -456,6 +457,7 @@ def solve_ttbi(
     acc_h = np.empty((n_t, pts.size))
     Q_h = np.empty((n_t, nw))
     body_dofs = np.concatenate(tm.body_bounce_dofs)
+    body_dofs = body_dofs.astype(int)
     body_names = tuple(tm.dof_names[i].removesuffix(" bounce") for i in body_dofs)
     body_h = np.empty((n_t, body_dofs.size))
 
@@ -473,9 +475,7 @@ def solve_ttbi(
             + v * v * r2
         )
         Q_h[k] = (
-            mw * (uwdd + gravity_m_s2)
-            + kp * (uw - NV @ u[:nV])
-            + cp * (uwd - NV @ vel[:nV])
+            mw * (uwdd + gravity_m_s2) + fw + kp * (uw - NV @ u[:nV]) + cp * (uwd - NV @ vel[:nV])
         )
         body_h[k] = acc[body_dofs]
 
@@ -526,9 +526,7 @@ def solve_ttbi(
                 cap[:na, na:] = a[act][:, None] * NVAinvNVt[np.ix_(act, act)]
                 cap[na:, :na] = Hrow @ ZrD
                 yD = yS[D]
-                rhs = np.concatenate(
-                    [a[act] * (NV[act] @ yV) + Grow @ yD, Hrow @ yD]
-                )
+                rhs = np.concatenate([a[act] * (NV[act] @ yV) + Grow @ yD, Hrow @ yD])
                 sol = np.linalg.solve(cap, rhs)
                 yV = yV - AVinvNVt[:, act] @ sol[na:]
                 yS = yS - (NT @ sol[:na]) @ GdT

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 from eurocheck.structure.beam import BeamModel
 from eurocheck.structure.modal import modal_analysis
@@ -44,7 +45,13 @@ def rayleigh_coefficients(zeta: float, f1_hz: float, f2_hz: float) -> tuple[floa
 def bridge_reference_frequencies(bridge: BeamModel) -> tuple[float, float]:
     """The first two natural frequencies of the bare bridge beam [Hz] (the Rayleigh reference
     modes: for a beam model these are its first two bending modes)."""
-    f = modal_analysis(bridge, n_modes=2).frequencies_hz
+    if bridge.n_dofs <= 12:
+        f = modal_analysis(bridge, n_modes=2).frequencies_hz
+        return float(f[0]), float(f[1])
+    # Shift-invert Lanczos on the sparse matrices: a few ms, where the dense generalised
+    # eigensolver of modal_analysis takes seconds on a busy multi-threaded BLAS.
+    w2 = spla.eigsh(bridge.K, k=2, M=bridge.M, sigma=-1.0, which="LM", return_eigenvectors=False)
+    f = np.sqrt(np.maximum(np.sort(w2), 0.0)) / (2 * math.pi)
     return float(f[0]), float(f[1])
 
 

@@ -26,6 +26,7 @@ matrices therefore contain the primary suspensions with the wheelsets held fixed
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -42,6 +43,7 @@ __all__ = [
     "TrainMatrices",
     "VehicleMatrices",
     "VehicleTrain",
+    "WheelModelVehicle",
     "articulated_trainset",
 ]
 
@@ -107,13 +109,17 @@ class PrimarySuspension:
     Parameters
     ----------
     body
-        Index of the supported body.
+        Index of the supported body; -1 = no body above (the wheel model of thesis Figure 2.5
+        (d): the suspended parts are a constant force, ``applied_load_n``).
     offset_m
         Longitudinal position of the wheelset behind the reference point [m].
     stiffness_n_m, damping_ns_m
         Primary suspension stiffness [N/m] and damping [N·s/m] of this wheelset.
     wheel_mass_kg
         Wheelset mass [kg] (0 = massless contact point).
+    applied_load_n
+        Constant downward force on the wheelset besides its own weight [N] (the bodies not
+        modelled; 0 for a full vehicle model).
     """
 
     body: int
@@ -121,6 +127,7 @@ class PrimarySuspension:
     stiffness_n_m: float
     damping_ns_m: float = 0.0
     wheel_mass_kg: float = 0.0
+    applied_load_n: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -140,6 +147,8 @@ class VehicleMatrices:
         Offset of every wheelset behind the reference point [m].
     kp_n_m, cp_ns_m, wheel_mass_kg
         Primary stiffness, damping and wheelset mass per wheelset.
+    applied_loads_n
+        Constant downward force on every wheelset besides its weight [N].
     static_wheel_loads_n
         Static wheel (wheelset) loads [N], downward positive, on a rigid level track.
     dof_names
@@ -157,6 +166,7 @@ class VehicleMatrices:
     kp_n_m: np.ndarray
     cp_ns_m: np.ndarray
     wheel_mass_kg: np.ndarray
+    applied_loads_n: np.ndarray
     static_wheel_loads_n: np.ndarray
     dof_names: tuple[str, ...]
     bounce_dofs: np.ndarray
@@ -203,16 +213,20 @@ class MultibodyVehicle:
 
     def __post_init__(self) -> None:
         nb = len(self.bodies)
-        if nb == 0 or not self.primaries:
-            raise ValueError(f"vehicle {self.name!r}: needs at least one body and one wheelset")
+        if not self.primaries:
+            raise ValueError(f"vehicle {self.name!r}: needs at least one wheelset")
         for s in self.suspensions:
             if not (0 <= s.upper < nb and 0 <= s.lower < nb) or s.upper == s.lower:
                 raise ValueError(f"vehicle {self.name!r}: suspension joins invalid bodies")
         for p in self.primaries:
-            if not 0 <= p.body < nb:
+            if not -1 <= p.body < nb:
                 raise ValueError(f"vehicle {self.name!r}: wheelset on an invalid body")
+            if p.body == -1 and (p.stiffness_n_m != 0 or p.damping_ns_m != 0):
+                raise ValueError(
+                    f"vehicle {self.name!r}: a wheelset without a body has no suspension"
+                )
         offs = [p.offset_m for p in self.primaries]
-        if any(b < a for a, b in zip(offs[:-1], offs[1:], strict=True)):
+        if any(b < a for a, b in itertools.pairwise(offs)):
             raise ValueError(f"vehicle {self.name!r}: wheelsets must be ordered front to back")
 
     @property
@@ -258,6 +272,8 @@ class MultibodyVehicle:
 
         def point_row(body: int, offset: float) -> np.ndarray:
             row = np.zeros(n)
+            if body == -1:
+                return row
             iz, it = index[body]
             row[iz] = 1.0
             if it is not None:
@@ -275,16 +291,19 @@ class MultibodyVehicle:
             d = point_row(s.upper, s.offset_m) - point_row(s.lower, s.offset_m)
             K += s.stiffness_n_m * np.outer(d, d)
             C += s.damping_ns_m * np.outer(d, d)
-        rows = np.array([point_row(p.body, p.offset_m) for p in self.primaries])
+        rows = np.array([point_row(p.body, p.offset_m) for p in self.primaries]).reshape(
+            len(self.primaries), n
+        )
         kp = np.array([p.stiffness_n_m for p in self.primaries], dtype=float)
         cp = np.array([p.damping_ns_m for p in self.primaries], dtype=float)
         mw = np.array([p.wheel_mass_kg for p in self.primaries], dtype=float)
+        fw = np.array([p.applied_load_n for p in self.primaries], dtype=float)
         K += rows.T @ (kp[:, None] * rows)
         C += rows.T @ (cp[:, None] * rows)
         # Static wheel loads on a rigid level track (wheelsets fixed): body displacements
         # u0 = K⁻¹ f, primary spring compression -N_V u0.
-        u0 = np.linalg.solve(K, f)
-        q0 = mw * gravity_m_s2 - kp * (rows @ u0)
+        u0 = np.linalg.solve(K, f) if n else np.zeros(0)
+        q0 = mw * gravity_m_s2 + fw - kp * (rows @ u0)
         return VehicleMatrices(
             M=M,
             C=C,
@@ -295,14 +314,50 @@ class MultibodyVehicle:
             kp_n_m=kp,
             cp_ns_m=cp,
             wheel_mass_kg=mw,
+            applied_loads_n=fw,
             static_wheel_loads_n=q0,
             dof_names=tuple(names),
             bounce_dofs=np.array([iz for iz, _ in index], dtype=int),
         )
 
     def total_mass_kg(self) -> float:
-        """Bodies plus wheelsets [kg]."""
+        """Bodies plus wheelsets [kg] (applied loads not included)."""
         return sum(b.mass_kg for b in self.bodies) + sum(p.wheel_mass_kg for p in self.primaries)
+
+
+@dataclass(frozen=True)
+class WheelModelVehicle:
+    """The wheel model of thesis Figure 2.5 (d): wheelset masses on the rail, the bogies and
+    car body above them a constant force per wheelset. With ``wheel_mass_kg = 0`` it is a set
+    of moving constant forces (the moving-force model, for verification).
+
+    Parameters
+    ----------
+    axle_offsets_m
+        Wheelset offsets behind the first [m], ascending, first 0.
+    axle_loads_n
+        Static load of each wheelset (its own weight included) [N], downward positive.
+    wheel_mass_kg
+        Mass of each wheelset [kg].
+    """
+
+    axle_offsets_m: tuple[float, ...]
+    axle_loads_n: tuple[float, ...]
+    wheel_mass_kg: float = 0.0
+    name: str = "wheel model"
+
+    def multibody(self, gravity_m_s2: float = GRAVITY_M_S2) -> MultibodyVehicle:
+        """The generic representation: no bodies; each wheelset carries the constant force
+        ``load - m_w g``."""
+        if len(self.axle_offsets_m) != len(self.axle_loads_n):
+            raise ValueError("give one load per wheelset")
+        prim = tuple(
+            PrimarySuspension(
+                -1, o, 0.0, 0.0, self.wheel_mass_kg, q - self.wheel_mass_kg * gravity_m_s2
+            )
+            for o, q in zip(self.axle_offsets_m, self.axle_loads_n, strict=True)
+        )
+        return MultibodyVehicle(self.name, (), (), prim)
 
 
 @dataclass(frozen=True)
@@ -475,7 +530,12 @@ def articulated_trainset(
     a = axle_base_m / 2
     bogie_c = [a + i * body_length_m for i in range(n_bodies + 1)]
     bodies = [
-        RigidBody(f"car body {i + 1}", body_mass_kg, body_pitch_inertia_kgm2, bogie_c[i] + body_length_m / 2)
+        RigidBody(
+            f"car body {i + 1}",
+            body_mass_kg,
+            body_pitch_inertia_kgm2,
+            bogie_c[i] + body_length_m / 2,
+        )
         for i in range(n_bodies)
     ]
     nb0 = len(bodies)
@@ -513,6 +573,7 @@ class TrainMatrices:
     kp_n_m: np.ndarray
     cp_ns_m: np.ndarray
     wheel_mass_kg: np.ndarray
+    applied_loads_n: np.ndarray  # constant downward force on every wheelset besides its weight
     static_wheel_loads_n: np.ndarray
     wheel_vehicle: np.ndarray  # index of the vehicle of every wheelset
     body_bounce_dofs: list[np.ndarray] = field(default_factory=list)  # per vehicle
@@ -535,7 +596,7 @@ class VehicleTrain:
     ----------
     vehicles
         The vehicles, front first (any of :class:`MultibodyVehicle`, :class:`BogieVehicle`,
-        :class:`SprungMassVehicle`).
+        :class:`SprungMassVehicle`, :class:`WheelModelVehicle`).
     offsets_m
         Offset of each vehicle's first wheelset behind the first wheelset of the train [m];
         the first is 0.
@@ -564,7 +625,7 @@ class VehicleTrain:
         first of the next is the sum of their rear and front overhangs."""
         mbs = [_as_multibody(v) for v in vehicles]
         offs = [0.0]
-        for a, b in zip(mbs[:-1], mbs[1:], strict=True):
+        for a, b in itertools.pairwise(mbs):
             offs.append(offs[-1] + a.wheelbase_m + a.rear_overhang_m + b.front_overhang_m)
         return cls(tuple(vehicles), tuple(offs), name)
 
@@ -572,7 +633,8 @@ class VehicleTrain:
     def length_m(self) -> float:
         """First to last wheelset [m]."""
         return max(
-            o + _as_multibody(v).wheelbase_m for v, o in zip(self.vehicles, self.offsets_m, strict=True)
+            o + _as_multibody(v).wheelbase_m
+            for v, o in zip(self.vehicles, self.offsets_m, strict=True)
         )
 
     def matrices(self, gravity_m_s2: float = GRAVITY_M_S2) -> TrainMatrices:
@@ -583,13 +645,13 @@ class VehicleTrain:
         TrainMatrices
             Wheel offsets are measured behind the first wheelset of the train.
         """
-        parts = [_as_multibody(v).matrices(gravity_m_s2) for v in self.vehicles]
+        parts = [_as_multibody(v, gravity_m_s2).matrices(gravity_m_s2) for v in self.vehicles]
         n = sum(p.n_dofs for p in parts)
         nw = sum(p.n_wheels for p in parts)
         M, C, K = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
         rows = np.zeros((nw, n))
         f = np.zeros(n)
-        offs, kp, cp, mw, q0, veh, bounce, names = [], [], [], [], [], [], [], []
+        offs, kp, cp, mw, fw, q0, veh, bounce, names = [], [], [], [], [], [], [], [], []
         i0 = w0 = 0
         for k, (p, o) in enumerate(zip(parts, self.offsets_m, strict=True)):
             sl = slice(i0, i0 + p.n_dofs)
@@ -600,6 +662,7 @@ class VehicleTrain:
             kp.append(p.kp_n_m)
             cp.append(p.cp_ns_m)
             mw.append(p.wheel_mass_kg)
+            fw.append(p.applied_loads_n)
             q0.append(p.static_wheel_loads_n)
             veh.append(np.full(p.n_wheels, k))
             bounce.append(p.bounce_dofs + i0)
@@ -618,6 +681,7 @@ class VehicleTrain:
             kp_n_m=np.concatenate(kp)[order],
             cp_ns_m=np.concatenate(cp)[order],
             wheel_mass_kg=np.concatenate(mw)[order],
+            applied_loads_n=np.concatenate(fw)[order],
             static_wheel_loads_n=np.concatenate(q0)[order],
             wheel_vehicle=np.concatenate(veh)[order],
             body_bounce_dofs=bounce,
@@ -625,9 +689,11 @@ class VehicleTrain:
         )
 
 
-def _as_multibody(vehicle) -> MultibodyVehicle:
+def _as_multibody(vehicle, gravity_m_s2: float = GRAVITY_M_S2) -> MultibodyVehicle:
     if isinstance(vehicle, MultibodyVehicle):
         return vehicle
+    if isinstance(vehicle, WheelModelVehicle):
+        return vehicle.multibody(gravity_m_s2)
     if isinstance(vehicle, SprungMassVehicle | BogieVehicle):
         return vehicle.multibody()
     raise TypeError(f"not a vehicle model: {type(vehicle).__name__}")
