@@ -34,12 +34,14 @@ of each contact element. Two methods:
 
 ``"woodbury"`` (default)
     The effective matrix is ``A0 + U Wᵀ``: ``A0 = blockdiag(K_V + a0 M_V + a1 C_V,
-    K_S + a0 M_S + a1 C_S)`` is constant and factorised once (``scipy.sparse.linalg.splu`` for
-    the track–bridge block, a dense inverse for the small vehicle block); the wheel terms are a
+    K_S + a0 M_S + a1 C_S)`` is constant and factorised once (banded Cholesky after a reverse
+    Cuthill–McKee ordering for the symmetric positive definite track–bridge block, sparse LU
+    if it is not banded; a dense inverse for the small vehicle block); the wheel terms are a
     rank-``2 n_wheels`` update (one column ``Nᵀ`` and one column ``N_Vᵀ`` per wheelset). Each
-    step costs one solve with ``A0`` plus a ``2 n_w`` capacitance system (Sherman–Morrison–
-    Woodbury). The columns ``A_S⁻¹ e_j`` of the rail DOFs under the wheels are computed once,
-    when a wheel first reaches them, and dropped behind the train.
+    step costs two solves with ``A0`` and a ``2 n_w`` capacitance system (Sherman–Morrison–
+    Woodbury). The capacitance needs ``A_S⁻¹`` between the contact DOFs: the columns of the
+    rail DOFs under the wheels are computed once, when a wheel first reaches them, kept for the
+    rail rows only, and dropped behind the train.
 ``"splu"``
     The effective matrix is assembled and factorised afresh at every step (the TTB-2D
     approach, with a sparse LU). For cross-checking and timing.
@@ -245,34 +247,38 @@ class _SymmetricSolver:
 
 
 class _ColumnCache:
-    """Columns ``A_S⁻¹ e_j`` of the factorised track–bridge block, computed on demand (in
-    batches, when a wheel first reaches a rail DOF) and kept in one array."""
+    """Entries of ``A_S⁻¹`` between rail DOFs: the column ``A_S⁻¹ e_j`` of a rail DOF j,
+    restricted to the rail DOFs, computed on demand (in batches, when a wheel first reaches j)
+    and freed when the train has passed."""
 
-    def __init__(self, solver: _SymmetricSolver, n: int) -> None:
+    def __init__(self, solver: _SymmetricSolver, n: int, rail_dofs: np.ndarray) -> None:
         self.solver = solver
         self.n = n
+        self.rail = np.asarray(rail_dofs, dtype=int)
+        self.pos = np.full(n, -1, dtype=int)
+        self.pos[self.rail] = np.arange(self.rail.size)
         self.slot = np.full(n, -1, dtype=int)
-        self.store = np.empty((64, n))
+        self.store = np.empty((64, self.rail.size))
         self.free: list[int] = list(range(63, -1, -1))
         self.computed = 0
 
-    def get(self, js: np.ndarray) -> np.ndarray:
-        """(len(js) × n): row k is the column for DOF js[k]."""
+    def block(self, js: np.ndarray) -> np.ndarray:
+        """``A_S⁻¹[js, js]`` (len(js) × len(js)) for rail DOFs ``js``."""
         miss = np.unique(js[self.slot[js] < 0])
         if miss.size:
             while len(self.free) < miss.size:
                 old = self.store.shape[0]
-                self.store = np.vstack([self.store, np.empty((old, self.n))])
+                self.store = np.vstack([self.store, np.empty((old, self.rail.size))])
                 self.free += list(range(2 * old - 1, old - 1, -1))
             E = np.zeros((self.n, miss.size))
             E[miss, np.arange(miss.size)] = 1.0
-            X = self.solver.solve(E)
+            X = self.solver.solve(E)[self.rail]
             for k, j in enumerate(miss):
                 sl = self.free.pop()
                 self.store[sl] = X[:, k]
                 self.slot[j] = sl
             self.computed += int(miss.size)
-        return self.store[self.slot[js]]
+        return self.store[np.ix_(self.slot[js], self.pos[js])]
 
     def drop_below(self, node_of: np.ndarray, node_min: int) -> None:
         """Free the columns of rail DOFs behind node ``node_min`` (the train has passed)."""
@@ -446,10 +452,12 @@ def solve_ttbi(
     A0_full = sp.block_diag((sp.csc_matrix(AV), AS), format="csc") if method == "splu" else None
     MV, CV = tm.M, tm.C
     MS, CS = S.M.tocsr(), S.C.tocsr()
-    cache = _ColumnCache(solver, nS)
-    node_of = np.full(nS, -1, dtype=int)
     rail_full = np.nonzero(S.rail.dof_index >= 0)[0]
+    node_of = np.full(nS, -1, dtype=int)
     node_of[S.rail.dof_index[rail_full]] = rail_full // 2
+    # Contact DOFs are rail DOFs (a constrained one is replaced by the rail's DOF 0 with a zero
+    # coefficient, see RunningBeam.shape), so the cache needs rows of the rail DOFs only.
+    cache = _ColumnCache(solver, nS, np.union1d(S.rail.dof_index[rail_full], [0]))
 
     # ---- Histories ----
     n_t = n_steps + 1
@@ -512,8 +520,7 @@ def solve_ttbi(
             na = act.size
             if na:
                 D = dofs[act].ravel()
-                GdT = cache.get(D)  # (4na × nS): rows A_S⁻¹ e_j (A_S symmetric)
-                Gdd = GdT[:, D]
+                Gdd = cache.block(D)  # A_S⁻¹ at the contact DOFs (4na × 4na)
                 NT = np.zeros((4 * na, na))
                 NT[np.arange(4 * na), np.repeat(np.arange(na), 4)] = N0[act].ravel()
                 Grow = np.zeros((na, 4 * na))
@@ -529,7 +536,10 @@ def solve_ttbi(
                 rhs = np.concatenate([a[act] * (NV[act] @ yV) + Grow @ yD, Hrow @ yD])
                 sol = np.linalg.solve(cap, rhs)
                 yV = yV - AVinvNVt[:, act] @ sol[na:]
-                yS = yS - (NT @ sol[:na]) @ GdT
+                # x_S = A_S⁻¹ (b_S - U_S s_r): a second solve instead of stored columns
+                bS = b[nV:].copy()
+                np.add.at(bS, D, -(NT @ sol[:na]))
+                yS = solver.solve(bS)
             u_new = np.concatenate([yV, yS])
             if k % 256 == 0 and na:
                 cache.drop_below(node_of, int(node_of[dofs[act].min()]) - 2)
