@@ -109,7 +109,9 @@ class TTBIResult:
     body_names, body_acc_ms2
         Bounce acceleration at the centre of every vehicle body [m/s²], (n_t × n_bodies).
     info
-        Model and solver facts: DOFs, steps, dt, speed, method, wall times, damping.
+        Model and solver facts: DOFs, steps, dt, speed, method, wall times, damping, and
+        ``contact_tension`` (True if any contact force went tensile: rigid contact does not
+        model contact loss, the result is then only indicative).
     """
 
     t_s: np.ndarray
@@ -572,6 +574,9 @@ def solve_ttbi(
         "banded_cholesky": solver.banded,
         "bandwidth": solver.bandwidth,
         "wall_s": time.perf_counter() - t_wall0,
+        # Rigid contact cannot lose contact: tension is flagged, the solution is unchanged
+        # (as TTB-2D); a Hertz contact with loss (thesis §2.1.2) is the remedy.
+        "contact_tension": bool((Q_h < 0).any()),
     }
     return TTBIResult(
         t_s=t,

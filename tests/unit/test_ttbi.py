@@ -188,3 +188,18 @@ def test_static_track_stiffness_of_the_zhai_track():
     for k in ks:
         assert abs(k / winkler - 1) < 0.03
         assert 50e6 < k < 150e6
+
+
+def test_articulated_trainset_runs_on_the_bare_bridge(beam):
+    """A 3-body articulated trainset (two Jacobs bogies) crosses the bare bridge: the solver
+    handles bogies shared by two bodies, and the mean contact force over the crossing stays at
+    the static wheel load (no net vertical momentum gained on a level track)."""
+    art = articulated_trainset(
+        3, 18.7, 30000, 1.5e6, 2600, 1500, 2.56, 1800, 2.4e6, 8e3, 8.6e5, 4e4
+    )
+    res = solve_ttbi(beam, VehicleTrain.single(art), 40.0, bridge_damping_ratio=0.01, dt_s=2e-3)
+    assert res.contact_force_n.shape[1] == 8
+    assert not res.info["contact_tension"]
+    rel = res.contact_force_n.mean(axis=0) / res.static_wheel_loads_n - 1
+    assert np.all(np.abs(rel) < 0.02)
+    assert -res.deck_disp_min_m[0] > 0
