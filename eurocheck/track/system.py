@@ -1,0 +1,222 @@
+"""The assembled track–bridge subsystem of a TTBI model (thesis eq. 2.3, blocks ``T`` and ``B``)
+and the pieces every track type shares: Rayleigh damping and the running beam the wheels ride on.
+
+The DOFs of the system are numbered: the running beam (rail, or the bridge itself without a
+track) first, then the other track DOFs, then the bridge. Constrained DOFs (rigid supports) are
+removed; a full-DOF index of the running beam or the bridge maps to ``-1`` where it is
+constrained.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from eurocheck.structure.beam import BeamModel
+from eurocheck.structure.modal import modal_analysis
+
+__all__ = [
+    "RunningBeam",
+    "TrackBridgeSystem",
+    "bare_bridge_system",
+    "bridge_reference_frequencies",
+    "rayleigh_coefficients",
+]
+
+
+def rayleigh_coefficients(zeta: float, f1_hz: float, f2_hz: float) -> tuple[float, float]:
+    """Rayleigh damping ``C = alpha M + beta K`` with the damping ratio ``zeta`` at the two
+    frequencies ``f1_hz`` and ``f2_hz`` (thesis §2.5; TTB-2D ``B24_BeamDamping``).
+
+    Returns
+    -------
+    (alpha [1/s], beta [s])
+    """
+    w1, w2 = 2 * math.pi * f1_hz, 2 * math.pi * f2_hz
+    if not (w2 > w1 > 0):
+        raise ValueError("need 0 < f1 < f2")
+    return 2 * zeta * w1 * w2 / (w1 + w2), 2 * zeta / (w1 + w2)
+
+
+def bridge_reference_frequencies(bridge: BeamModel) -> tuple[float, float]:
+    """The first two natural frequencies of the bare bridge beam [Hz] (the Rayleigh reference
+    modes: for a beam model these are its first two bending modes)."""
+    if bridge.n_dofs <= 12:
+        f = modal_analysis(bridge, n_modes=2).frequencies_hz
+        return float(f[0]), float(f[1])
+    # Shift-invert Lanczos on the sparse matrices: a few ms, where the dense generalised
+    # eigensolver of modal_analysis takes seconds on a busy multi-threaded BLAS.
+    w2 = spla.eigsh(bridge.K, k=2, M=bridge.M, sigma=-1.0, which="LM", return_eigenvectors=False)
+    f = np.sqrt(np.maximum(np.sort(w2), 0.0)) / (2 * math.pi)
+    return float(f[0]), float(f[1])
+
+
+@dataclass
+class RunningBeam:
+    """The Euler–Bernoulli beam the wheels run on (the rail, or the bridge without a track).
+
+    Attributes
+    ----------
+    x_m
+        Node coordinates from the start of the bridge [m] (negative before the bridge).
+    element_lengths_m
+        Element lengths [m].
+    dof_index
+        System index of every full DOF ``2 i`` (w) / ``2 i + 1`` (theta) of node i; -1 where
+        constrained.
+    """
+
+    x_m: np.ndarray
+    element_lengths_m: np.ndarray
+    dof_index: np.ndarray
+
+    @property
+    def start_m(self) -> float:
+        return float(self.x_m[0])
+
+    @property
+    def end_m(self) -> float:
+        return float(self.x_m[-1])
+
+    def on_beam(self, x_m: np.ndarray) -> np.ndarray:
+        """True where the positions lie on the beam (the ends included)."""
+        x = np.asarray(x_m, dtype=float)
+        tol = 1e-9 * max(1.0, abs(self.end_m), abs(self.start_m))
+        return (x >= self.start_m - tol) & (x <= self.end_m + tol)
+
+    def shape(self, x_m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Hermite shape functions at positions on the beam (thesis eq. 2.2: N, N', N'').
+
+        Returns
+        -------
+        (dofs, N, N1, N2)
+            System DOF indices (n × 4; a constrained DOF gets index 0 and zero coefficients)
+            and the shape functions and their first and second x-derivatives (n × 4).
+        """
+        x = np.clip(np.asarray(x_m, dtype=float), self.start_m, self.end_m)
+        e = np.clip(np.searchsorted(self.x_m, x, side="right") - 1, 0, self.x_m.size - 2)
+        s = np.clip(x - self.x_m[e], 0.0, self.element_lengths_m[e])
+        h = self.element_lengths_m[e]
+        idx = self.dof_index[(2 * e)[:, None] + np.arange(4)]
+        keep = idx >= 0
+        # Hermite cubics and their first two x-derivatives (as beam.hermite), in one pass.
+        xi = s / h
+        xi2 = xi * xi
+        n0 = np.empty((x.size, 4))
+        n1 = np.empty((x.size, 4))
+        n2 = np.empty((x.size, 4))
+        n0[:, 0] = 1 - 3 * xi2 + 2 * xi2 * xi
+        n0[:, 1] = h * (xi - 2 * xi2 + xi2 * xi)
+        n0[:, 2] = 3 * xi2 - 2 * xi2 * xi
+        n0[:, 3] = h * (xi2 * xi - xi2)
+        n1[:, 0] = (6 * xi2 - 6 * xi) / h
+        n1[:, 1] = 1 - 4 * xi + 3 * xi2
+        n1[:, 2] = -n1[:, 0]
+        n1[:, 3] = 3 * xi2 - 2 * xi
+        n2[:, 0] = (12 * xi - 6) / (h * h)
+        n2[:, 1] = (6 * xi - 4) / h
+        n2[:, 2] = -n2[:, 0]
+        n2[:, 3] = (6 * xi - 2) / h
+        n0[~keep] = n1[~keep] = n2[~keep] = 0.0
+        return np.where(keep, idx, 0), n0, n1, n2
+
+    def interpolation(self, x_m: np.ndarray, n_dofs: int) -> sp.csr_matrix:
+        """Sparse (len(x) × n_dofs) matrix giving the beam displacement at ``x_m``."""
+        dofs, n0, _, _ = self.shape(x_m)
+        rows = np.repeat(np.arange(dofs.shape[0]), 4)
+        return sp.csr_matrix((n0.ravel(), (rows, dofs.ravel())), shape=(dofs.shape[0], n_dofs))
+
+
+@dataclass
+class TrackBridgeSystem:
+    """M, C, K of the track–bridge subsystem (free DOFs), sparse CSC, symmetric.
+
+    Attributes
+    ----------
+    M, C, K
+        Mass [kg], damping [N·s/m], stiffness [N/m] (with the matching units on rotations).
+    rail
+        The running beam (wheel–rail contact, thesis eq. 2.2).
+    bridge
+        The bridge beam model.
+    bridge_dof_index
+        System index of every full DOF of the bridge (-1 constrained).
+    kind
+        ``"none"`` or ``"ballasted"``.
+    counts
+        Number of DOFs per component (rail, sleepers, ballast, bridge).
+    info
+        Parameters used (damping coefficients, sleeper spacing, sources).
+    """
+
+    M: sp.csc_matrix
+    C: sp.csc_matrix
+    K: sp.csc_matrix
+    rail: RunningBeam
+    bridge: BeamModel
+    bridge_dof_index: np.ndarray
+    kind: str
+    counts: dict[str, int] = field(default_factory=dict)
+    info: dict = field(default_factory=dict)
+
+    @property
+    def n_dofs(self) -> int:
+        return int(self.K.shape[0])
+
+    def bridge_interpolation(self, x_m: np.ndarray) -> sp.csr_matrix:
+        """Sparse (len(x) × n_dofs) matrix giving the deck displacement at ``x_m`` (bridge
+        coordinates, 0..L) from the system DOF vector."""
+        N = self.bridge.interpolation_matrix(np.asarray(x_m, dtype=float)).tocoo()
+        idx = self.bridge_dof_index[N.col]
+        keep = idx >= 0
+        return sp.csr_matrix(
+            (N.data[keep], (N.row[keep], idx[keep])), shape=(N.shape[0], self.n_dofs)
+        )
+
+
+def bare_bridge_system(
+    bridge: BeamModel,
+    damping_ratio: float,
+    reference_frequencies_hz: tuple[float, float] | None = None,
+) -> TrackBridgeSystem:
+    """No track: the wheels run directly on the bridge beam (track ``none``); off the bridge
+    they run on rigid ground.
+
+    Parameters
+    ----------
+    bridge
+        The bridge beam (``eurocheck.structure.beam.build_beam``).
+    damping_ratio
+        Rayleigh damping ratio of the bridge at the reference frequencies [-].
+    reference_frequencies_hz
+        Default: the first two natural frequencies of the bridge.
+
+    Returns
+    -------
+    TrackBridgeSystem
+    """
+    f1, f2 = reference_frequencies_hz or bridge_reference_frequencies(bridge)
+    alpha, beta = rayleigh_coefficients(damping_ratio, f1, f2)
+    index = np.full(2 * bridge.n_nodes, -1, dtype=int)
+    index[bridge.free_dofs] = np.arange(bridge.n_dofs)
+    C = (alpha * bridge.M + beta * bridge.K).tocsc()
+    rail = RunningBeam(bridge.x_m.copy(), bridge.element_lengths_m.copy(), index)
+    return TrackBridgeSystem(
+        M=bridge.M.tocsc(),
+        C=C,
+        K=bridge.K.tocsc(),
+        rail=rail,
+        bridge=bridge,
+        bridge_dof_index=index,
+        kind="none",
+        counts={"bridge": bridge.n_dofs},
+        info={
+            "bridge_rayleigh": (alpha, beta),
+            "reference_frequencies_hz": (f1, f2),
+            "bridge_damping_ratio": damping_ratio,
+        },
+    )
