@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from eurocheck.outdir import OutputFolderError
 from eurocheck.pipeline import run_case, write_outputs
 
 BASE = """\
@@ -84,10 +85,19 @@ def test_table_damping_and_additional_damping(tmp_path: Path):
 
 
 def test_outputs_replace_an_old_folder_atomically(plain, tmp_path: Path):
+    """A previous run's folder is replaced, a file the user put into it stays, and a foreign
+    folder is refused with nothing written."""
     out = tmp_path / "out"
-    out.mkdir()
-    (out / "stale.txt").write_text("old")
+    write_outputs(plain, out, ["json"])
+    (out / "notes.txt").write_text("the user's")
     written = write_outputs(plain, out, ["json", "csv"])
     assert sorted(p.name for p in written) == ["envelopes.csv", "results.json"]
+    assert (out / "notes.txt").read_text() == "the user's"
     assert not any(p.name.startswith(".") for p in tmp_path.iterdir())
     json.loads((out / "results.json").read_text())
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    (foreign / "stale.txt").write_text("old")
+    with pytest.raises(OutputFolderError):
+        write_outputs(plain, foreign, ["json"])
+    assert sorted(p.name for p in foreign.iterdir()) == ["stale.txt"]
