@@ -1,6 +1,11 @@
 """eurocheck: dynamic analysis of railway bridges and their Eurocode compliance."""
 
+import time
 from importlib.metadata import PackageNotFoundError, version
+
+#: ``time.perf_counter()`` when the package was first imported (the start of a command, for the
+#: time split ``eurocheck CASE --timings`` prints)
+IMPORTED_AT = time.perf_counter()
 
 try:
     __version__ = version("eurocheck")
@@ -10,4 +15,4 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree wi
 #: The output formats of ``eurocheck CASE.yaml --format`` (see docs/user-guide.md, outputs).
 OUTPUT_FORMATS = ("pdf", "html", "json", "csv")
 
-__all__ = ["OUTPUT_FORMATS", "__version__"]
+__all__ = ["IMPORTED_AT", "OUTPUT_FORMATS", "__version__"]

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import click
 
+from eurocheck import IMPORTED_AT, __version__
 from eurocheck import OUTPUT_FORMATS as FORMATS
-from eurocheck import __version__
 from eurocheck.cli_options import ProgressBar, output_options
 
 EXAMPLE = """\b
@@ -67,7 +67,15 @@ def main() -> None:
     show_default=True,
     help="comma-separated outputs among pdf, html, json, csv",
 )
-def run_cmd(case: Path, out: Path | None, jobs: int, quiet: bool, formats: str) -> None:
+@click.option(
+    "--timings",
+    is_flag=True,
+    help="print where the time went (import, case + rules, model, solve, checks, results, "
+    "outputs) as a JSON line on stderr",
+)
+def run_cmd(
+    case: Path, out: Path | None, jobs: int, quiet: bool, formats: str, timings: bool
+) -> None:
     from rich.console import Console
 
     from eurocheck.case import CaseError, load_case
@@ -84,13 +92,27 @@ def run_cmd(case: Path, out: Path | None, jobs: int, quiet: bool, formats: str) 
     from eurocheck.outdir import OutputFolderError
 
     try:
-        load_case(case)  # answer bad input at once, before the solvers are imported
+        t_load = time.perf_counter()
+        loaded = load_case(case)  # answer bad input at once, before the solvers are imported
+        t_load = time.perf_counter() - t_load
         from eurocheck.pipeline import check_out_dir, run_case, write_outputs
 
+        t_imported = time.perf_counter()
         out_dir = check_out_dir(case, out)  # never start an analysis whose outputs can't land
         with ProgressBar(err, quiet, "passages", delay_s=1.0) as bar:
-            run = run_case(case, jobs=jobs, progress=bar.update if bar else None)
+            run = run_case(case, case=loaded, jobs=jobs, progress=bar.update if bar else None)
+        t_written = time.perf_counter()
         written = write_outputs(run, out_dir, wanted)
+        if timings:
+            split = {"import": t_imported - IMPORTED_AT - t_load, **run.timings}
+            split["case + rules"] = split.get("case + rules", 0.0) + t_load
+            split["outputs"] = time.perf_counter() - t_written
+            split["total"] = time.perf_counter() - IMPORTED_AT
+            err.print(
+                "timings: " + json.dumps({k: round(v, 4) for k, v in split.items()}),
+                markup=False,
+                soft_wrap=True,
+            )
     except OutputFolderError as exc:
         err.print(f"eurocheck: {exc}; nothing was written.", markup=False)
         sys.exit(2)

@@ -14,8 +14,10 @@ import math
 import os
 import platform
 import shutil
+import time
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from importlib import metadata
@@ -77,6 +79,8 @@ class Run:
     responses: list[Response]
     results: Results
     warnings: list[str] = field(default_factory=list)
+    #: wall time of each step [s]: case + rules, model, solve, checks, results (see StepClock)
+    timings: dict[str, float] = field(default_factory=dict)
 
     @property
     def envelopes(self) -> pd.DataFrame:
@@ -154,10 +158,14 @@ def deck_points(case: Case) -> np.ndarray:
 def run_case(
     path: str | Path,
     *,
+    case: Case | None = None,
     jobs: int = 1,
     progress: Progress | None = None,
 ) -> Run:
     """Run everything the case file asks for and return the results (nothing is written).
+
+    ``case`` is the file as :func:`~eurocheck.case.load_case` read it, when the caller has
+    already loaded it (the command does, to answer bad input before the solvers are imported).
 
     Raises
     ------
@@ -167,19 +175,22 @@ def run_case(
         When the analysis cannot complete.
     """
     path = Path(path)
-    case = load_case(path)
-    data = path.read_bytes()
+    clock = StepClock()
+    with clock("case + rules"):
+        case = case if case is not None else load_case(path)
+        data = path.read_bytes()
     messages: list[str] = []
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            run = _run(case, path, data, jobs, progress, messages)
+            run = _run(case, path, data, jobs, progress, messages, clock)
         except (ValueError, KeyError) as exc:
             raise RunError(str(exc).strip("'\"")) from None
     for w in caught:
         messages.append(f"{w.category.__name__}: {w.message}")
     run.results = dataclasses.replace(run.results, warnings=messages)
     run.warnings = messages
+    run.timings = clock.seconds
     return run
 
 
@@ -191,35 +202,89 @@ def _ruleset(case: Case, case_dir: Path) -> RuleSet:
     return load_ruleset(annex=case.rules.annex, overlays=overlays)
 
 
+class StepClock:
+    """Wall time of the named steps of a run, in order (``run.timings``): where the time goes."""
+
+    def __init__(self) -> None:
+        self.seconds: dict[str, float] = {}
+
+    @contextmanager
+    def __call__(self, step: str) -> Iterator[None]:
+        t0 = time.perf_counter()
+        try:
+            yield
+        finally:
+            self.seconds[step] = self.seconds.get(step, 0.0) + time.perf_counter() - t0
+
+
+@dataclass
+class BridgeModel:
+    """The deck as analysed: the FE beam, its modes up to the cut-off and the output points."""
+
+    beam: BeamModel
+    modes: Any  # eurocheck.response.Modes
+    points_m: np.ndarray
+
+
+def _located(case: Case, data: bytes, path: Path, key: str, message: str) -> CaseError:
+    """A problem of the case file at the first line of ``key`` (or of a key below it)."""
+    lines = [
+        r["line"]
+        for r in case_input_table(case, data, path.name)
+        if r["line"] and (r["key"] == key or r["key"].startswith((key + ".", key + "[")))
+    ]
+    return CaseError([Problem(str(path), min(lines, default=None), key, message)])
+
+
 def _run(
-    case: Case, path: Path, data: bytes, jobs: int, progress: Progress | None, messages: list[str]
+    case: Case,
+    path: Path,
+    data: bytes,
+    jobs: int,
+    progress: Progress | None,
+    messages: list[str],
+    clock: StepClock,
 ) -> Run:
-    rs = _ruleset(case, path.parent)
-    # The trains before the modal analysis: load_case has checked them already (with the other
-    # problems of the case file); this is the safety net, located like any input error.
-    try:
-        trains = _trains(case, rs, path.parent)
-    except (ValueError, OSError) as exc:  # an unknown train, a bad or missing train file
-        line = next(
-            (
-                r["line"]
-                for r in case_input_table(case, data, path.name)
-                if r["key"] == "analysis.trains"
-            ),
-            None,
-        )
-        raise CaseError([Problem(str(path), line, "analysis.trains", str(exc))]) from None
-
     def located(key: str, message: str) -> CaseError:
-        lines = [
-            r["line"]
-            for r in case_input_table(case, data, path.name)
-            if r["line"] and (r["key"] == key or r["key"].startswith((key + ".", key + "[")))
-        ]
-        return CaseError([Problem(str(path), min(lines, default=None), key, message)])
+        return _located(case, data, path, key, message)
 
-    # Modes: the first three give the EN 1990 A2.4.4.2.1(4) cut-off, then all modes up to it.
-    # A mechanism (a free or nearly free support) is refused before any analysis.
+    with clock("case + rules"):
+        rs = _ruleset(case, path.parent)
+        trains = _located_trains(case, rs, path, located)
+    with clock("model"):
+        bridge = _bridge_model(case, rs, located, messages)
+        speeds, resonances = _speeds(case, rs, trains, bridge.modes.frequencies_hz)
+        _check_time_step(case, bridge, speeds, located)
+    with clock("solve"):
+        responses = _solve(case, rs, bridge, trains, speeds, resonances, jobs, progress)
+    with clock("checks"):
+        il = _influence(case, bridge.beam)
+        static = _static(case, rs, il)
+        context = _check_context(case, rs, bridge, static)
+        findings = checks.evaluate_checks(context, responses, rs)
+    with clock("results"):
+        done = _Analysed(bridge.beam, il, responses, static, context, findings)
+        results = _results(case, path, data, rs, done)
+    return Run(case, path, rs, responses, results)
+
+
+def _located_trains(case: Case, rs: RuleSet, path: Path, located: Callable) -> list[Train]:
+    """The trains, before the modal analysis: load_case has checked them already (with the other
+    problems of the case file); this is the safety net, located like any input error."""
+    try:
+        return _trains(case, rs, path.parent)
+    except (ValueError, OSError) as exc:  # an unknown train, a bad or missing train file
+        raise located("analysis.trains", str(exc)) from None
+
+
+def _bridge_model(case: Case, rs: RuleSet, located: Callable, messages: list[str]) -> BridgeModel:
+    """The FE beam and its modes up to the EN 1990 A2.4.4.2.1(4)P cut-off.
+
+    The first three modes give the cut-off max(30 Hz, 1.5·n0, n3); then every mode up to it is
+    kept, n3 by its index (never dropped by a frequency comparison across two eigen-solves on
+    different meshes). A mechanism (a free or nearly free support) and a user mesh or point
+    spacing that under-resolves the cut-off are refused, located, before any analysis.
+    """
     points, b = deck_points(case), case.bridge
     try:
         beam0 = build_bridge(case)
@@ -239,8 +304,6 @@ def _run(
                 continue
             f = modal_analysis(one, n_modes=3).frequencies_hz
             cutoff, cutoff_rule = max((cutoff, cutoff_rule), checks.frequency_cutoff(f, rs))
-    # the mode that may define the cut-off (n3) is kept by its index, not by a frequency
-    # comparison across two eigen-solves on different meshes
     n_keep = max(
         case.analysis.modes.count or 0, int(rs.param("en1990-a2.frequency-cutoff", "mode_index"))
     )
@@ -257,12 +320,23 @@ def _run(
     beam = build_bridge(case, max_frequency_hz=cutoff)
     modes = modal_analysis(beam, max_frequency_hz=cutoff, n_modes=n_keep, points_m=points)
     modes.cutoff_rule = cutoff_rule
-    n0 = float(modes.frequencies_hz[0])
-    # a user mesh or point spacing may not under-resolve the highest frequency analysed
+    _check_resolution(case, beam, cutoff, modes, located)
+    return BridgeModel(beam, modes, points)
+
+
+def _check_resolution(
+    case: Case, beam: BeamModel, cutoff: float, modes: Any, located: Callable
+) -> None:
+    """A user mesh or point spacing may not under-resolve the highest frequency analysed."""
     f_hi = max(cutoff, float(np.max(modes.frequencies_hz)))
     hw = beam.half_wavelength_m(f_hi)
     for key, value, actual, per in (
-        ("bridge.element_length", b.element_length, beam.max_element_length_m, USER_EL_PER_HW),
+        (
+            "bridge.element_length",
+            case.bridge.element_length,
+            beam.max_element_length_m,
+            USER_EL_PER_HW,
+        ),
         ("analysis.deck_point_spacing", case.analysis.deck_point_spacing, None, USER_PTS_PER_HW),
     ):
         if value is not None and (actual or value) > hw / per * (1 + 1e-9):
@@ -273,19 +347,37 @@ def _run(
                 f"that frequency, {hw:.3g} m)",
             )
 
-    speeds, resonances = _speeds(case, rs, trains, modes.frequencies_hz)
-    if case.analysis.time_step is not None:  # a user step may not hide the highest mode kept
-        f_top, dt = float(np.max(modes.frequencies_hz)), case.analysis.time_step
-        dt_max, dt_rule = time_step_limit(beam, f_top, float(speeds.max()))
-        if dt > dt_max * (1 + 1e-9):
-            raise located(
-                "analysis.time_step",
-                f"{dt:g} s under-resolves the {f_top:.4g} Hz highest mode kept (cut-off "
-                f"{modes.cutoff_hz:.4g} Hz) or the axle loads at {speeds.max() * 3.6:.4g} km/h: "
-                f"the step must be <= {dt_max:.4g} s ({dt_rule}), for peak deck accelerations "
-                f"within {DT_TOLERANCE:.0%} of the converged solution",
-            )
 
+def _check_time_step(
+    case: Case, bridge: BridgeModel, speeds: np.ndarray, located: Callable
+) -> None:
+    """A user time step may not hide the highest mode kept (or the axle loads' passage)."""
+    if case.analysis.time_step is None:
+        return
+    modes = bridge.modes
+    f_top, dt = float(np.max(modes.frequencies_hz)), case.analysis.time_step
+    dt_max, dt_rule = time_step_limit(bridge.beam, f_top, float(speeds.max()))
+    if dt > dt_max * (1 + 1e-9):
+        raise located(
+            "analysis.time_step",
+            f"{dt:g} s under-resolves the {f_top:.4g} Hz highest mode kept (cut-off "
+            f"{modes.cutoff_hz:.4g} Hz) or the axle loads at {speeds.max() * 3.6:.4g} km/h: "
+            f"the step must be <= {dt_max:.4g} s ({dt_rule}), for peak deck accelerations "
+            f"within {DT_TOLERANCE:.0%} of the converged solution",
+        )
+
+
+def _solve(
+    case: Case,
+    rs: RuleSet,
+    bridge: BridgeModel,
+    trains: Sequence[Train],
+    speeds: np.ndarray,
+    resonances: list[dict[str, Any]],
+    jobs: int,
+    progress: Progress | None,
+) -> list[Response]:
+    """One moving-force response per model of the case (with or without Δζ)."""
     zeta, zeta_source = _zeta(case, rs)
     responses = []
     for model in case.analysis.models:
@@ -300,12 +392,12 @@ def _run(
                 progress(_model, done, total)
 
         resp = solve_moving_force(
-            beam,
-            modes,
+            bridge.beam,
+            bridge.modes,
             trains,
             speeds,
             damping["zeta_total"],
-            points_m=points,
+            points_m=bridge.points_m,
             dt_s=case.analysis.time_step,
             static_correction=case.analysis.static_correction,
             load_distribution=case.analysis.load_distribution_length is not None,
@@ -317,10 +409,15 @@ def _run(
         resp.damping.update(damping)
         resp.info["resonant_speeds"] = resonances
         responses.append(resp)
+    return responses
 
-    il = _influence(case, beam)
-    static = _static(case, rs, il)
-    context = CheckContext(
+
+def _check_context(
+    case: Case, rs: RuleSet, bridge: BridgeModel, static: dict[str, StaticEffects]
+) -> CheckContext:
+    """What the checks need to know of the case beyond the responses."""
+    _, zeta_source = _zeta(case, rs)
+    return CheckContext(
         spans_m=list(case.bridge.spans),
         continuous=case.bridge.is_continuous,
         construction=case.bridge.construction,
@@ -328,8 +425,8 @@ def _run(
         max_line_speed_ms=case.line.max_line_speed,
         track_maintenance=case.line.track_maintenance,
         alpha=_alpha(case, rs),
-        n0_hz=n0,
-        frequencies_hz=[float(f) for f in modes.frequencies_hz],
+        n0_hz=float(bridge.modes.frequencies_hz[0]),
+        frequencies_hz=[float(f) for f in bridge.modes.frequencies_hz],
         cover_depth_m=case.bridge.cover_depth,
         torsional_frequency_hz=case.bridge.torsional_frequency,
         simple_structure=case.bridge.simple_structure,
@@ -338,9 +435,6 @@ def _run(
         static_effects=static,
         figure_a23_table=_figure_a23(case),
     )
-    findings = checks.evaluate_checks(context, responses, rs)
-    done = _Analysed(beam, il, responses, static, context, findings)
-    return Run(case, path, rs, responses, _results(case, path, data, rs, done))
 
 
 def _figure_a23(case: Case) -> FigureA23Table | None:

@@ -97,7 +97,9 @@ class BridgeSummary:
     spans_m: list[float]
     n0_hz: float  #: the first natural frequency [Hz]
     continuous: bool
-    model: str = ""  #: how the deck is modelled, e.g. "2 simply supported spans (hinge at each pier)"
+    model: str = (
+        ""  #: how the deck is modelled, e.g. "2 simply supported spans (hinge at each pier)"
+    )
 
 
 @dataclass(frozen=True)
