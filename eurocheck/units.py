@@ -23,7 +23,12 @@ __all__ = [
 
 @lru_cache(maxsize=1)
 def _registry() -> pint.UnitRegistry:
-    reg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    # pint parses its definitions file on every start (0.2 s); its own cache in the user's cache
+    # folder makes that 0.02 s. Without a writable cache folder pint parses as before.
+    try:
+        reg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+    except Exception:  # pragma: no cover - a read-only or missing cache folder
+        reg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     reg.define("percent_ = 0.01 = %")  # '1 %' -> 0.01
     reg.define("permille = 0.001 = ‰")
     return reg

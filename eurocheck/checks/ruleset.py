@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import hashlib
 from collections.abc import Iterator, Mapping, Sequence
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -96,10 +97,23 @@ class RuleSet(Mapping[str, Rule]):
 
 
 def load_base_rules(folder: Path | None = None) -> tuple[dict[str, Rule], list[Path]]:
-    """Load every standard's file in ``folder`` (default: the shipped ``rules/``)."""
-    folder = folder or rules_dir()
-    rules: dict[str, Rule] = {}
+    """Load every standard's file in ``folder`` (default: the shipped ``rules/``).
+
+    Parsed once per process for the same files (names, sizes and modification times): the
+    round-trip YAML parse of the rule files takes 0.4 s and a command needs the rules twice
+    (checking the case file, then running it). Rules are immutable, so sharing them is safe.
+    """
+    folder = (folder or rules_dir()).resolve()
     files = sorted(p for p in folder.glob("*.yaml"))
+    stamp = tuple((p.name, p.stat().st_size, p.stat().st_mtime_ns) for p in files)
+    rules, files = _parse_base_rules(folder, stamp)
+    return dict(rules), list(files)
+
+
+@lru_cache(maxsize=8)
+def _parse_base_rules(folder: Path, stamp: tuple) -> tuple[dict[str, Rule], list[Path]]:
+    rules: dict[str, Rule] = {}
+    files = [folder / name for name, _, _ in stamp]
     for path in files:
         doc = read_yaml(path)
         if not isinstance(doc, Mapping) or "rules" not in doc or "standard" not in doc:

@@ -1,0 +1,84 @@
+"""Each command imports only what it uses (issue: whole-process speed).
+
+Checked in a fresh interpreter (a subprocess) through the command's own entry point. pint, which
+reads every case and rule file, imports ``dask.base`` itself whenever dask is installed (the
+``cluster`` extra), so ``dask`` as such is not listed; dask's array and distributed parts are.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+PROBE = """
+import json, sys
+sys.argv = ["eurocheck", *json.loads(sys.argv[1])]
+from eurocheck.cli import main
+try:
+    main()
+except SystemExit:
+    pass
+print(json.dumps(sorted(sys.modules)), file=sys.stderr)
+"""
+
+NEVER_FOR_QUICK_COMMANDS = (
+    "eurocheck.solvers",
+    "eurocheck.pipeline",
+    "eurocheck.report",
+    "eurocheck.study.run",
+    "scipy.signal",
+    "matplotlib",
+    "weasyprint",
+    "pyarrow",
+    "numba",
+    "dask.array",
+    "distributed",
+)
+
+
+def loaded_by(*args: str, cwd: Path = ROOT) -> set[str]:
+    proc = subprocess.run(
+        [sys.executable, "-c", PROBE, json.dumps(list(args))],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+    )
+    return set(json.loads(proc.stderr.strip().splitlines()[-1]))
+
+
+def test_importing_the_command_loads_nothing_heavy():
+    proc = subprocess.run(
+        [sys.executable, "-c", "import sys, eurocheck.cli; print(' '.join(sorted(sys.modules)))"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    loaded = set(proc.stdout.split())
+    heavy = {"numpy", "pandas", "scipy", "pint", "pydantic", *NEVER_FOR_QUICK_COMMANDS}
+    assert not (loaded & heavy), sorted(loaded & heavy)
+
+
+@pytest.mark.parametrize("args", [["--help"], ["--version"], ["schema"], ["rules"]])
+def test_quick_commands_import_no_solver_plot_or_pdf_library(args):
+    loaded = loaded_by(*args)
+    assert not [m for m in NEVER_FOR_QUICK_COMMANDS if m in loaded]
+
+
+def test_a_json_csv_run_imports_no_plotting_or_pdf_library(tmp_path):
+    case = (ROOT / "examples" / "simply-supported-20m.yaml").read_text()
+    case = case.replace("trains: [HSLM-A]", "trains: [HSLM-A1]").replace(
+        "step: 5 km/h}", "step: 40 km/h, refine: false}"
+    )
+    path = tmp_path / "c.yaml"
+    path.write_text(case)
+    loaded = loaded_by(str(path), "--out", str(tmp_path / "o"), "--format", "json,csv", "-q")
+    assert (tmp_path / "o" / "results.json").is_file()
+    assert "eurocheck.solvers" in loaded  # the probe really ran the analysis
+    assert not [m for m in ("matplotlib", "weasyprint", "eurocheck.report") if m in loaded]
