@@ -1,5 +1,6 @@
 """Ballasted track on embankment and bridge (thesis §2.3.1 and Figure 2.1 (a); the layout of
-TTB-2D, ``/work/shared/reference/peers.md``).
+TTB-2D: D. Cantero, "TTB-2D: An open-source Matlab train-track-bridge interaction simulation
+tool", SoftwareX 20 (2022) 101253).
 
 Model
 -----
@@ -19,7 +20,7 @@ Model
 
 The parameter values shipped (:data:`ZHAI_2004`) are those of W.M. Zhai, K.Y. Wang, J.H. Lin,
 "Modelling and experiment of railway ballast vibrations", J. Sound Vib. 270 (2004) 673–683, as
-TTB-2D lumps them for both rails (peers.md): rail E 2.059e11 Pa, I 6.434e-5 m⁴, 121.28 kg/m;
+TTB-2D lumps them for both rails (Cantero 2022): rail E 2.059e11 Pa, I 6.434e-5 m⁴, 121.28 kg/m;
 pad 6.5e7 N/m, 7.5e4 N·s/m; sleeper 251 kg; ballast 531.4 kg, 137.75e6 N/m, 5.88e4 N·s/m;
 subballast 77.5e6 N/m, 3.115e4 N·s/m; sleeper spacing 0.6 m; rail damping 0.1 %.
 """
@@ -42,7 +43,7 @@ from eurocheck.track.system import (
 
 __all__ = ["ZHAI_2004", "BallastedTrack", "build_ballasted_system"]
 
-#: Zhai et al. (2004) ballasted-track values as lumped for both rails by TTB-2D (peers.md).
+#: Zhai et al. (2004) ballasted-track values as lumped for both rails by TTB-2D (Cantero 2022).
 ZHAI_2004: dict[str, float | str] = {
     "source": (
         "W.M. Zhai, K.Y. Wang, J.H. Lin, Modelling and experiment of railway ballast vibrations, "

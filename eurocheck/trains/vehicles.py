@@ -363,7 +363,7 @@ class WheelModelVehicle:
 @dataclass(frozen=True)
 class SprungMassVehicle:
     """A 1-DOF sprung mass on a spring–dashpot and a (massless by default) wheel: the
-    verification vehicle of VBI-2D (``/work/shared/reference/peers.md``) and the SIM/wheel
+    verification vehicle of D. Cantero's VBI-2D (vehicle-bridge interaction, NTNU) and the SIM/wheel
     models of thesis Figure 2.5 (c)–(d) reduced to one body.
 
     Parameters
