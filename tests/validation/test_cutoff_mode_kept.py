@@ -73,7 +73,7 @@ def _run(tmp_path, **kw):
 def test_pipeline_16m_pinned_keeps_the_70_hz_mode(tmp_path: Path):
     """A plain pinned 16 m span: n3 = 70.3 Hz defines the cut-off and must be analysed."""
     run = _run(tmp_path, span=16, supports="[pinned, pinned]", trains="HSLM-A1", vmin=300, vmax=310)
-    f = run.results["modes"]["moving-force"]["frequency_hz"]
+    f = run.results_json["modes"]["moving-force"]["frequency_hz"]
     assert len(f) == 3 and f[2] == pytest.approx(70.31, rel=1e-3)
 
 
@@ -82,6 +82,6 @@ def test_pipeline_springs_keeps_n3(tmp_path: Path):
     22 m span: n3 = 32.9 Hz defines the cut-off; it was dropped, leaving 5.6 and 17.3 Hz."""
     sup = "[{vertical: 2e9 N/m}, {vertical: 2e9 N/m, rotational: 1e10 N*m/rad}]"
     run = _run(tmp_path, span=22, supports=sup, trains="HSLM-A1", vmin=300, vmax=310)
-    f = run.results["modes"]["moving-force"]["frequency_hz"]
+    f = run.results_json["modes"]["moving-force"]["frequency_hz"]
     assert len(f) == 3
     assert math.isclose(f[2], run.responses[0].modes.cutoff_hz, rel_tol=1e-6)

@@ -84,18 +84,18 @@ def test_pipeline_models_continuous_false_with_hinges(tmp_path: Path):
     p = tmp_path / "c.yaml"
     p.write_text(CASE.format(extra=", continuous: false"))
     run = run_case(p)
-    assert run.results["bridge"]["model"] == "2 simply supported spans (hinge at each pier)"
-    f = run.results["modes"]["moving-force"]["frequency_hz"]
+    assert run.results_json["bridge"]["model"] == "2 simply supported spans (hinge at each pier)"
+    f = run.results_json["modes"]["moving-force"]["frequency_hz"]
     np.testing.assert_allclose(f, _closed_form([20.0, 20.0], 3), rtol=1e-4)  # 5, 5, 20, 20, 45, 45
-    lm = run.results["static"]["LM71"]
+    lm = run.results_json["static"]["LM71"]
     assert lm["moment_min_nm"] > -1e-3  # was -4.9 MN·m
     assert lm["moment_max_nm"] == pytest.approx(
-        run_case(_single(tmp_path)).results["static"]["LM71"]["moment_max_nm"], rel=1e-6
+        run_case(_single(tmp_path)).results_json["static"]["LM71"]["moment_max_nm"], rel=1e-6
     )
     p.write_text(CASE.format(extra=""))
     cont = run_case(p)
-    assert cont.results["bridge"]["model"] == "continuous beam over 2 spans"
-    assert cont.results["static"]["LM71"]["moment_min_nm"] < -4e6
+    assert cont.results_json["bridge"]["model"] == "continuous beam over 2 spans"
+    assert cont.results_json["static"]["LM71"]["moment_min_nm"] < -4e6
 
 
 def _single(tmp_path: Path) -> Path:
