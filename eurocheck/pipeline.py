@@ -27,7 +27,7 @@ import pandas as pd
 
 from eurocheck import OUTPUT_FORMATS, __version__
 from eurocheck.case import Case, CaseError, Problem, case_input_table, load_case
-from eurocheck.checks import RuleSet, load_ruleset
+from eurocheck.checks import RuleSet, en1990_a2, en1991_2, load_ruleset
 from eurocheck.checks import evaluate as checks
 from eurocheck.checks.context import CheckContext, FigureA23Table
 from eurocheck.checks.finding import Finding
@@ -229,7 +229,7 @@ def _run(
     if problem:
         raise located("bridge.supports", problem)
     first = modal_analysis(beam0, n_modes=3, points_m=points)
-    cutoff, cutoff_rule = checks.frequency_cutoff(list(first.frequencies_hz), rs)
+    cutoff, cutoff_rule = en1990_a2.frequency_cutoff(list(first.frequencies_hz), rs)
     if not beam0.continuous:  # simply supported spans: each one's n3 counts (the largest)
         sup, ei, mass = supports_of(case), b.per_span("bending_stiffness"), b.per_span("mass")
         for i, span in enumerate(b.spans):
@@ -238,7 +238,7 @@ def _run(
             except MechanismError:  # a span held only by its neighbours (a Gerber beam)
                 continue
             f = modal_analysis(one, n_modes=3).frequencies_hz
-            cutoff, cutoff_rule = max((cutoff, cutoff_rule), checks.frequency_cutoff(f, rs))
+            cutoff, cutoff_rule = max((cutoff, cutoff_rule), en1990_a2.frequency_cutoff(f, rs))
     # the mode that may define the cut-off (n3) is kept by its index, not by a frequency
     # comparison across two eigen-solves on different meshes
     n_keep = max(
@@ -370,7 +370,7 @@ def _speeds(
     case: Case, rs: RuleSet, trains: Sequence[Train], frequencies: Sequence[float]
 ) -> tuple[np.ndarray, list[dict[str, Any]]]:
     """EN 1991-2 6.4.6.2: the speed range, with refinement around the resonant speeds (eq. 6.9)."""
-    v_min, v_max = checks.speed_range(case.line.max_line_speed, rs)
+    v_min, v_max = en1991_2.speed_range(case.line.max_line_speed, rs)
     sp = case.analysis.speeds
     v_min = sp.min if sp.min is not None else v_min
     v_max = sp.max if sp.max is not None else v_max
@@ -404,13 +404,13 @@ def _zeta(case: Case, rs: RuleSet) -> tuple[float, str]:
     """Structural damping: the case value, or EN 1991-2 Table 6.6 for the largest span."""
     if case.bridge.damping == "table":
         span = max(case.bridge.spans)
-        return checks.damping_ratio(case.bridge.construction, span, rs), "EN 1991-2 Table 6.6"
+        return en1991_2.damping_ratio(case.bridge.construction, span, rs), "EN 1991-2 Table 6.6"
     return float(case.bridge.damping), "case"
 
 
 def _delta_zeta(case: Case, rs: RuleSet) -> tuple[float, str]:
     """EN 1991-2 eq. (6.13) Δζ; for several spans the smallest Δζ(Li) is used (conservative)."""
-    values = [checks.additional_damping(L, rs) for L in case.bridge.spans]
+    values = [en1991_2.additional_damping(L, rs) for L in case.bridge.spans]
     dz = min(values)
     if len(values) == 1:
         how = f"Δζ(L = {case.bridge.spans[0]:g} m) = {dz * 100:.3f} %"
@@ -547,7 +547,7 @@ def _results(case: Case, path: Path, data: bytes, rs: RuleSet, done: _Analysed) 
         analysis={r.model: ModelAnalysis(r.damping, r.info) for r in done.responses},
         static={k: StaticSummary.from_effects(v) for k, v in done.static.items()},
         envelope_along_deck=_along_deck(case, rs, done.il, done.responses),
-        dynamic_factor=checks.dynamic_factor(done.context, rs),
+        dynamic_factor=en1991_2.dynamic_factor(done.context, rs),
         checks=list(done.findings),
         verdict=checks.verdict(done.findings),
         rules=[RuleRow.from_rule(rid, rule) for rid, rule in rs.items()],
@@ -586,7 +586,7 @@ def _input_with_defaults(
                 provenance=prov("en1991-2.damping"),
             )
         )
-    v_min, v_max = checks.speed_range(case.line.max_line_speed, rs)
+    v_min, v_max = en1991_2.speed_range(case.line.max_line_speed, rs)
     speed_range = prov("en1991-2.speed-range")
     add("analysis.speeds.min", f"{v_min:.6g}", "m/s", speed_range, "EN 1991-2 6.4.6.2")
     add("analysis.speeds.max", f"{v_max:.6g}", "m/s", speed_range, "1.2 × max line speed, 6.4.6.2")

@@ -1,9 +1,10 @@
-"""Small helpers shared by the check modules: building findings and reading envelopes."""
+"""Small helpers shared by the check modules: building findings (one of them against a limit)
+and reading envelopes."""
 
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Literal
 
 import pandas as pd
 
@@ -11,7 +12,14 @@ from eurocheck.checks.finding import Finding, Governing
 from eurocheck.checks.ruleset import Rule
 from eurocheck.response import Response
 
-__all__ = ["KMH", "as_float", "compare", "governing_of", "has_column", "make_finding"]
+__all__ = [
+    "KMH",
+    "as_float",
+    "finding_against_limit",
+    "governing_of",
+    "has_column",
+    "make_finding",
+]
 
 KMH = 3.6  # km/h per m/s (a unit conversion, not a number from a standard)
 
@@ -26,16 +34,82 @@ def make_finding(rule: Rule, status: str, qualifier: str | None = None, **kw: An
     )
 
 
-def compare(value: float, limit: float) -> tuple[str, float]:
-    """Status and utilisation of ``value`` against an upper ``limit``: ``pass`` when value ≤ limit.
+def finding_against_limit(
+    rule: Rule,
+    qualifier: str | None,
+    value: float,
+    limit: float | None,
+    unit: str,
+    *,
+    reason: str = "",
+    reason_if_unknown: str | None = None,
+    governing: Governing | None = None,
+    sense: Literal["max", "min"] = "max",
+    scale: float = 1.0,
+    rtol: float = 0.0,
+    atol: float = 0.0,
+    **kw: Any,
+) -> Finding:
+    """A finding of ``value`` against ``limit``: the one way every check compares with a limit.
 
-    A zero limit gives utilisation 0 for a zero value and infinity otherwise.
+    Parameters
+    ----------
+    rule, qualifier
+        As for :func:`make_finding` (the qualifier is usually the model, or None).
+    value, limit
+        The quantity and its limit, in the same unit. ``limit`` None (not encoded, nothing in
+        an overlay) gives an ``info`` finding that reports the value with ``reason_if_unknown``
+        and is not required; else ``pass``/``fail`` with ``reason``.
+    reason, reason_if_unknown
+        How the value was found, for the comparison; why there is no limit, for the ``info``
+        finding (required where the limit may be unknown: an unknown limit without it is an
+        error of the check, a ValueError).
+    unit
+        The unit of the value and the limit as reported (after ``scale``).
+    sense
+        ``"max"``: pass when value ≤ limit, utilisation value / limit; ``"min"``: pass when
+        value ≥ limit, utilisation limit / value. A zero denominator gives utilisation 0 where
+        the numerator is 0 too, else infinity.
+    scale
+        Factor from the compared quantity to the reported one (100 for a ratio shown in %); the
+        utilisation is of the unscaled numbers.
+    rtol, atol
+        Tolerance on the limit: pass when value ≤ limit × (1 + rtol) + atol ("max"), or
+        value ≥ limit × (1 − rtol) − atol ("min").
+    **kw
+        Further :class:`Finding` fields (details, formula, provenance, required...).
     """
-    if limit > 0:
-        util = value / limit
+    if governing is not None:
+        kw["governing"] = governing
+    # scale only when asked: a number from a rule file is written to results.json as given
+    kw["value"] = value * scale if scale != 1 else value
+    if limit is None:
+        if reason_if_unknown is None:
+            raise ValueError(f"{rule.id}: the limit is unknown and the check gives no reason")
+        kw.setdefault("required", False)
+        return make_finding(rule, "info", qualifier, unit=unit, reason=reason_if_unknown, **kw)
+    if sense == "max":
+        ok = value <= limit * (1 + rtol) + atol
+        num, den = value, limit
+    elif sense == "min":
+        ok = value >= limit * (1 - rtol) - atol
+        num, den = limit, value
     else:
-        util = 0.0 if value == 0 else math.inf
-    return ("pass" if value <= limit else "fail"), util
+        raise ValueError(f"sense must be 'max' or 'min', not {sense!r}")
+    if den > 0:
+        util = num / den
+    else:
+        util = 0.0 if num == 0 else math.inf
+    return make_finding(
+        rule,
+        "pass" if ok else "fail",
+        qualifier,
+        limit=limit * scale if scale != 1 else limit,
+        unit=unit,
+        utilisation=util,
+        reason=reason,
+        **kw,
+    )
 
 
 def as_float(x: Any) -> float | None:

@@ -1,19 +1,49 @@
-"""EN 1990:2002/A1:2005 Annex A2 (A2.4.4) procedures for railway bridges.
+"""EN 1990:2002/A1:2005 Annex A2 (A2.4.4) for railway bridges: procedures and checks.
 
-The limits come from ``rules/en1990-a2.yaml`` (every one a nationally determined parameter);
-this module implements the frequency cut-off, the comfort levels and the Figure A2.3 route.
+The limits come from ``rules/en1990-a2.yaml`` (every one a nationally determined parameter).
+The procedures: the frequency cut-off, the comfort levels and the Figure A2.3 route; the
+``check_*`` functions: the mode cut-off reached, deck acceleration, vertical deflection, comfort
+and the checks a 2D model cannot make (the ordered list is in :mod:`eurocheck.checks.evaluate`).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from collections.abc import Sequence
 
 import numpy as np
 
-from eurocheck.checks.context import FigureA23Table
-from eurocheck.checks.ruleset import RuleSet
+from eurocheck.checks.common import (
+    KMH,
+    as_float,
+    finding_against_limit,
+    governing_of,
+    has_column,
+    make_finding,
+)
+from eurocheck.checks.context import CheckContext, FigureA23Table
+from eurocheck.checks.en1991_2 import (
+    classified_deflections,
+    classified_models,
+    dynamic_analysis_required,
+    dynamic_factor,
+)
+from eurocheck.checks.finding import Finding, Governing
+from eurocheck.checks.ruleset import RuleError, RuleSet
+from eurocheck.response import Response
 
-__all__ = ["comfort_deflection_limit", "comfort_level", "frequency_cutoff"]
+__all__ = [
+    "check_comfort",
+    "check_comfort_deflection",
+    "check_deck_acceleration",
+    "check_frequency_cutoff",
+    "check_out_of_scope",
+    "check_vertical_deflection",
+    "comfort_deflection_limit",
+    "comfort_level",
+    "frequency_cutoff",
+]
 
 R = "en1990-a2."
 
@@ -126,3 +156,271 @@ def comfort_deflection_limit(
         value = floor
         how.append(f"raised to the minimum {floor:g}")
     return value, " ".join(how)
+
+
+# --- checks: findings from the responses ----------------------------------------------------
+
+
+def check_frequency_cutoff(response: Response, ruleset: RuleSet) -> Finding:
+    """EN 1990 A2.4.4.2.1(4)P: the modes computed reach the cut-off max(30 Hz, 1.5 n0, n3).
+
+    The value is the frequency up to which the modes are complete: the solver's search limit
+    (``Modes.cutoff_hz``) or the highest mode, whichever is larger.
+    """
+    rule = ruleset["en1990-a2.frequency-cutoff"]
+    f = np.asarray(response.modes.frequencies_hz, dtype=float)
+    gov = Governing(model=response.model)
+    if f.size == 0:
+        return make_finding(
+            rule, "not-assessed", response.model, governing=gov, reason="no modes reported"
+        )
+    cutoff, text = frequency_cutoff(f, ruleset)
+    used = as_float(getattr(response.modes, "cutoff_hz", None))
+    top = float(f.max())
+    # the modes are complete up to the cut-off if the eigen-solve searched at least that far
+    # (Modes.cutoff_hz) or a mode at or above the cut-off was computed
+    problems = []
+    if used is not None and used < cutoff * (1 - 1e-9) and top < cutoff:
+        problems.append(
+            f"the modes were searched up to {used:.4g} Hz only (highest mode {top:.4g} Hz), "
+            "below the cut-off"
+        )
+    elif used is None and top < cutoff:
+        problems.append(f"the highest mode computed, {top:.4g} Hz, is below the cut-off")
+    limit_text = response.info.get("frequency_limit", "not reported by the solver")
+    reason = f"{text}; frequency limitation used: {limit_text}"
+    if problems:
+        reason = "; ".join(problems) + "; " + reason
+    return make_finding(
+        rule,
+        "fail" if problems else "pass",
+        response.model,
+        value=max(top, used or 0.0),
+        limit=cutoff,
+        unit="Hz",
+        reason=reason,
+        governing=gov,
+        details={"cutoff_hz": cutoff, "solver_cutoff_hz": used},
+    )
+
+
+def check_deck_acceleration(context: CheckContext, response: Response, ruleset: RuleSet) -> Finding:
+    """EN 1990 A2.4.4.2.1(4)P: peak deck acceleration ≤ γbt (ballasted) or γdf (direct fastening).
+
+    Checked on the unfactored HSLM/RT result, frequency-limited as the solver reports.
+    """
+    rule = ruleset["en1990-a2.deck-acceleration"]
+    key = "gamma_bt" if context.track == "ballasted" else "gamma_df"
+    limit = rule.param(key)
+    cutoff, text = frequency_cutoff(response.modes.frequencies_hz, ruleset)
+    how = response.info.get("frequency_limit")
+    if not how:
+        how = (
+            "low-pass filter (cut-off not reported by the solver)"
+            if response.model == "ttbi"
+            else "mode truncation (cut-off not reported by the solver)"
+        )
+    details = {
+        "limit_symbol": key,
+        "cutoff_hz": cutoff,
+        "cutoff_rule": text,
+        "frequency_limit": how,
+    }
+    if not has_column(response, "deck_acc_max_ms2"):
+        return make_finding(
+            rule,
+            "not-assessed",
+            response.model,
+            limit=limit,
+            unit="m/s²",
+            governing=Governing(model=response.model),
+            details=details,
+            reason="the response has no deck accelerations",
+        )
+    row = response.governing("deck_acc_max_ms2")
+    value = float(row["deck_acc_max_ms2"])
+    result = (
+        f"unfactored HSLM/RT result (no α, Φ or φ″/2); frequencies limited by {how}; "
+        f"required cut-off {text}"
+    )
+    decision = dynamic_analysis_required(context, ruleset)
+    f = finding_against_limit(
+        rule,
+        response.model,
+        value,
+        limit,
+        "m/s²",
+        reason=f"{context.track} track: {key} = {limit:g} m/s²; {result}"
+        if limit is not None
+        else "",
+        reason_if_unknown=f"{context.track} track: {key} is not encoded; give it in an overlay "
+        f"to make this a pass/fail check; {result}",
+        governing=governing_of(response, row, "deck_acc_location_m"),
+        details=details,
+        required=decision.required,
+    )
+    if not decision.required:
+        # Figure 6.9 (a confirmed branch) needs no acceleration check: report, do not judge
+        details["status_if_required"] = f.status
+        f = dataclasses.replace(
+            f,
+            status="info",
+            reason=f"not required: {decision.outcome} (Figure 6.9); the result is reported for "
+            f"information ({f.status} against the limit); " + f.reason,
+        )
+    return f
+
+
+def check_vertical_deflection(context: CheckContext, ruleset: RuleSet) -> Finding:
+    """EN 1990 A2.4.4.2.3(1): δ ≤ L / span_ratio under LM71 ("+" SW/0, SW/2) × Φ × α, per span."""
+    rule = ruleset["en1990-a2.vertical-deflection"]
+    ratio = rule.param("span_ratio")
+    if "LM71" not in context.static_effects:
+        return make_finding(
+            rule,
+            "not-assessed",
+            reason="no LM71 static effects were computed (static_effects is empty)",
+        )
+    df = dynamic_factor(context, ruleset)
+    models = classified_models(context, with_sw2=True)
+    per_span = classified_deflections(context, df, models, ruleset)
+    if not per_span:
+        return make_finding(
+            rule, "not-assessed", reason="the static effects have no per-span deflections"
+        )
+    for d in per_span:
+        d["limit_m"] = d["L_m"] / ratio
+        d["utilisation"] = d["delta_m"] / d["limit_m"]
+    w = max(per_span, key=lambda d: d["utilisation"])
+    return finding_against_limit(
+        rule,
+        None,
+        w["delta_m"],
+        w["limit_m"],
+        "m",
+        formula=f"δ ≤ L / {ratio:g}",
+        governing=Governing(model="static", train=w["load_model"], location_m=w["location_m"]),
+        reason=(
+            f"span {w['span']} (L = {w['L_m']:g} m): {df.symbol} = {w['phi']:.4g} × "
+            f"α = {w['alpha']:g} × δ({w['load_model']}) = {w['delta_m'] * 1000:.4g} mm; "
+            f"limit L/{ratio:g} = {w['limit_m'] * 1000:.4g} mm; load models: {', '.join(models)}"
+        ),
+        details={"per_span": per_span},
+    )
+
+
+def check_comfort(
+    context: CheckContext, responses: Sequence[Response], ruleset: RuleSet
+) -> list[Finding]:
+    """EN 1990 A2.4.4.3: car-body acceleration (Table A2.9, TTBI) and the Figure A2.3 route."""
+    levels = ruleset["en1990-a2.comfort-levels"]
+    level = str(levels.param("required_level"))
+    known = [str(r["level"]) for r in levels.table.rows]
+    if level not in known:
+        raise RuleError(
+            f"en1990-a2.comfort-levels: required_level {level!r} is not a level of the table "
+            f"({', '.join(known)})"
+        )
+    b_v = levels.table.row(level=level)["b_v"]
+    out = []
+    ttbi = [r for r in responses if has_column(r, "car_body_acc_max_ms2")]
+    for r in ttbi:
+        row = r.governing("car_body_acc_max_ms2")
+        val = float(row["car_body_acc_max_ms2"])
+        reached = comfort_level(val, ruleset) or "below 'acceptable'"
+        out.append(
+            finding_against_limit(
+                levels,
+                r.model,
+                val,
+                b_v,
+                "m/s²",
+                governing=governing_of(r, row, None),
+                reason=f"required level '{level}' (b_v = {b_v:g} m/s²); level reached: {reached}",
+                details={"required_level": level, "level_reached": reached},
+            )
+        )
+    if not ttbi:
+        out.append(
+            make_finding(
+                levels,
+                "not-applicable",
+                required=False,
+                reason="no vehicle–bridge interaction (TTBI) response: the moving-force model has no "
+                "car body; comfort is assessed by the Figure A2.3 deflection route (A2.4.4.3.2) or a "
+                "TTBI run (A2.4.4.3.3)",
+            )
+        )
+    out.append(check_comfort_deflection(context, ruleset, b_v, level, required=not ttbi))
+    return out
+
+
+def check_comfort_deflection(
+    context: CheckContext, ruleset: RuleSet, b_v: float, level: str, required: bool
+) -> Finding:
+    """EN 1990 A2.4.4.3.2, Figure A2.3: L/δ under LM71 × Φ (α = 1) against the user's table."""
+    rule = ruleset["en1990-a2.comfort-deflection"]
+    if context.figure_a23_table is None:
+        return make_finding(
+            rule,
+            "not-assessed",
+            required=required,
+            reason="the Figure A2.3 curve values are not encoded (not found in any public "
+            "source); supply a digitised table in the case to use this route",
+        )
+    se = context.static_effects
+    if "LM71" not in se:
+        return make_finding(
+            rule, "not-assessed", required=required, reason="no LM71 static effects were computed"
+        )
+    df = dynamic_factor(context, ruleset)
+    V = context.max_line_speed_ms * KMH
+    worst = None
+    for i, (span, ps) in enumerate(zip(context.spans_m, df.per_span, strict=True)):
+        delta = ps.phi * se["LM71"].deflection_max_m[i]  # α = 1.0 for this check
+        need, how = comfort_deflection_limit(
+            context.figure_a23_table,
+            span,
+            V,
+            len(context.spans_m),
+            context.continuous,
+            b_v,
+            ruleset,
+        )
+        if need is None:
+            return make_finding(
+                rule, "not-assessed", required=required, reason=f"span {i + 1}: {how}"
+            )
+        actual = span / delta if delta > 0 else math.inf
+        util = need / actual
+        if worst is None or util > worst[0]:
+            worst = (util, actual, need, i, how)
+    _, actual, need, i, how = worst
+    return finding_against_limit(
+        rule,
+        None,
+        actual,
+        need,
+        "",
+        sense="min",
+        provenance="user",
+        required=required,
+        formula="L/δ ≥ (L/δ)Figure A2.3 / b_v × factor",
+        governing=Governing(model="static", train="LM71"),
+        reason=f"span {i + 1}: L/δ = {actual:.4g} with δ from LM71 × {df.symbol}, α = 1.0; required {how} (comfort level '{level}')",
+        details={"figure_source": context.figure_a23_table.source},
+    )
+
+
+def check_out_of_scope(ruleset: RuleSet) -> list[Finding]:
+    """EN 1990 A2.4.4.2.2 and A2.4.4.2.4: twist and transverse checks need a 3D model."""
+    why = {
+        "en1990-a2.deck-twist": "deck twist needs the transverse distribution of the deck "
+        "deformation; the 2D beam model has none: assess with a 3D/grillage model",
+        "en1990-a2.transverse-deformation": "horizontal rotation and change of radius need "
+        "lateral loads and a lateral model; the 2D vertical model has none",
+        "en1990-a2.lateral-frequency": "the 2D vertical model computes no lateral modes",
+    }
+    return [
+        make_finding(ruleset[k], "not-assessed", reason=v, required=False) for k, v in why.items()
+    ]

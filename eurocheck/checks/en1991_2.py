@@ -1,29 +1,59 @@
-"""EN 1991-2:2003 railway dynamics procedures (6.4.4 to 6.4.6, Annex C).
+"""EN 1991-2:2003 railway dynamics (6.3.2, 6.4.4 to 6.4.6, Annex C): procedures and checks.
 
-Every number comes from the rule set (``rules/en1991-2.yaml`` and its overlays); this module
-implements the procedures: the determinant length, the dynamic factors, the Figure 6.9 decision,
-the Figure 6.10 limits, the Annex C factors, damping, speeds and the HSLM selection.
+Every number comes from the rule set (``rules/en1991-2.yaml`` and its overlays). The procedures:
+the determinant length, the dynamic factors, the Figure 6.9 decision, the Figure 6.10 limits, the
+Annex C factors, damping, speeds, the HSLM selection and the classified vertical load. The
+``check_*`` functions turn them and the solver responses into findings (the ordered list of
+checks is in :mod:`eurocheck.checks.evaluate`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
-from eurocheck.checks.common import KMH
+import numpy as np
+import pandas as pd
+
+from eurocheck.checks.common import (
+    KMH,
+    as_float,
+    finding_against_limit,
+    governing_of,
+    has_column,
+    make_finding,
+)
 from eurocheck.checks.context import CheckContext
+from eurocheck.checks.finding import Finding, Governing
 from eurocheck.checks.ruleset import RuleSet
+from eurocheck.response import Response
 
 __all__ = [
+    "MF_MODELS",
     "Decision",
     "DynamicFactor",
     "SpanPhi",
     "additional_damping",
+    "alpha_factor",
+    "check_additional_damping",
+    "check_annex_c",
+    "check_damping",
+    "check_design_load_effect",
+    "check_dynamic_analysis_required",
+    "check_dynamic_factor",
+    "check_hslm_selection",
+    "check_n0_limits",
+    "check_speed_range",
+    "classified_deflections",
+    "classified_models",
     "damping_ratio",
     "determinant_length",
     "dynamic_analysis_required",
     "dynamic_factor",
+    "hslm_names",
     "hslm_required",
     "n0_estimate",
     "n0_limits",
@@ -554,3 +584,546 @@ def hslm_names(trains: Iterable[str]) -> set[str]:
         elif _HSLM_B.search(str(name)):
             out.add("HSLM-B")
     return out
+
+
+# --- checks: findings from the responses ----------------------------------------------------
+
+
+MF_MODELS = ("moving-force", "moving-force+additional-damping")
+
+
+def _n0(context: CheckContext, responses: Sequence[Response]) -> float | None:
+    if context.n0_or_first_mode_hz is not None:
+        return context.n0_or_first_mode_hz
+    for r in responses:
+        if len(r.modes.frequencies_hz):
+            return float(np.min(r.modes.frequencies_hz))
+    return None
+
+
+def alpha_factor(context: CheckContext, load_model: str, ruleset: RuleSet) -> float:
+    """EN 1991-2 6.3.2(3)P: α for ``load_model`` (1.0 for the models α does not multiply)."""
+    rule = ruleset.get("en1991-2.classification-factor")
+    models = rule.applies.get("load_models") if rule is not None else None
+    if models is None or load_model in models:
+        return context.alpha
+    return 1.0
+
+
+def check_dynamic_analysis_required(context: CheckContext, ruleset: RuleSet) -> Finding:
+    """EN 1991-2 6.4.4, Figure 6.9: the decision, with the branch that led to it."""
+    rule = ruleset["en1991-2.dynamic-analysis-required"]
+    d = dynamic_analysis_required(context, ruleset)
+    reason = d.reason
+    if d.conservative:
+        reason += (
+            ". Answered conservatively: a branch of Figure 6.9 is uncertain (recalled wiring) "
+            "or an input is unknown"
+        )
+    reason += (
+        ". Note 3: a dynamic analysis is also required where the frequent operating speed of a "
+        "real train equals a resonant speed (not known to the tool)"
+    )
+    return make_finding(
+        rule,
+        "info",
+        value=d.outcome,
+        reason=reason,
+        required=False,
+        details={"required": d.required, "path": d.path, "conservative": d.conservative},
+    )
+
+
+def check_n0_limits(
+    context: CheckContext, responses: Sequence[Response], ruleset: RuleSet
+) -> Finding:
+    """EN 1991-2 6.4.4, Figure 6.10: n0 against its limits (informative, feeds Figure 6.9)."""
+    rule = ruleset["en1991-2.n0-limits"]
+    n0 = _n0(context, responses)
+    if context.simply_supported:
+        L, what = context.span_max_m, "span"
+    else:
+        L, what = (
+            determinant_length(context.spans_m, True, ruleset, context.l_phi_m)[0],
+            "L_Φ",
+        )
+    lim = n0_limits(L, ruleset)
+    formula = f"upper: {rule.formulas['upper'].text}; lower: {rule.formulas['lower'].text}"
+    if n0 is None:
+        return make_finding(
+            rule, "not-assessed", reason="n0 unknown", required=False, formula=formula
+        )
+    if lim is None:
+        return make_finding(
+            rule,
+            "not-applicable",
+            value=n0,
+            unit="Hz",
+            reason=f"{what} = {L:g} m is outside the range of Figure 6.10",
+            required=False,
+        )
+    lo, hi = lim
+    state = (
+        "above the upper limit"
+        if n0 > hi
+        else "below the lower limit"
+        if n0 < lo
+        else "within the limits"
+    )
+    return make_finding(
+        rule,
+        "info",
+        value=n0,
+        limit=f"{lo:.4g} – {hi:.4g}",
+        unit="Hz",
+        reason=f"n0 = {n0:.4g} Hz at {what} = {L:g} m is {state} of Figure 6.10",
+        formula=formula,
+        required=False,
+        details={"L_m": L, "lower_hz": lo, "upper_hz": hi, "n0_hz": n0},
+    )
+
+
+def check_dynamic_factor(context: CheckContext, ruleset: RuleSet) -> Finding:
+    """EN 1991-2 6.4.5: the Φ2 / Φ3 used for the static load models, with L_Φ."""
+    df = dynamic_factor(context, ruleset)
+    rule = ruleset["en1991-2.phi2" if df.maintenance == "careful" else "en1991-2.phi3"]
+    return make_finding(
+        rule,
+        "info",
+        value=df.phi,
+        unit="",
+        formula=df.formula,
+        reason=f"{df.symbol} at L_Φ = {df.L_phi_m:.4g} m: {df.L_phi_method}; {df.reduction}",
+        required=False,
+        details=dataclasses.asdict(df),
+    )
+
+
+def check_annex_c(
+    context: CheckContext, responses: Sequence[Response], ruleset: RuleSet
+) -> Finding:
+    """EN 1991-2 Annex C: φ′, φ″ and 1 + φ at the maximum line speed (real trains)."""
+    rule = ruleset["en1991-2.annex-c-dynamic-factor"]
+    n0 = _n0(context, responses)
+    df = dynamic_factor(context, ruleset)
+    if n0 is None:
+        return make_finding(rule, "not-assessed", reason="n0 unknown", required=False)
+    v = context.max_line_speed_ms
+    L_phi = df.L_phi_m
+    K, p1 = phi_prime(v, L_phi, n0, ruleset)
+    p2 = phi_double_prime(v, L_phi, n0, ruleset)
+    form = rule.formulas[context.track_maintenance]
+    value = form(phi_prime=p1, phi_double_prime=p2)
+    return make_finding(
+        rule,
+        "info",
+        value=value,
+        formula=form.text,
+        reason=(
+            f"at V = {v * KMH:g} km/h, L_Φ = {L_phi:.4g} m, n0 = {n0:.4g} Hz: K = {K:.4g}, "
+            f"φ′ = {p1:.4g}, φ″ = {p2:.4g} ({context.track_maintenance} maintenance); Annex C "
+            "is for real trains at V ≤ 200 km/h with n0 within Figure 6.10 (recalled, uncertain)"
+        ),
+        required=False,
+        details={"K": K, "phi_prime": p1, "phi_double_prime": p2, "L_phi_m": L_phi, "n0_hz": n0},
+    )
+
+
+def check_damping(context: CheckContext, response: Response, ruleset: RuleSet) -> Finding:
+    """EN 1991-2 6.4.6.3.1, Table 6.6: the structural damping used is not above the table."""
+    rule = ruleset["en1991-2.damping"]
+    L = context.span_max_m
+    limit = damping_ratio(context.construction, L, ruleset)
+    zeta = as_float(response.damping.get("zeta"))
+    formula = rule.formulas[context.construction].text
+    base = f"Table 6.6, {context.construction}, L = {L:g} m (the largest span): ζ = {limit * 100:.4g} %"
+    if zeta is None:
+        return make_finding(
+            rule,
+            "not-assessed",
+            response.model,
+            limit=limit * 100,
+            unit="%",
+            reason=f"the response does not report the damping used; {base}",
+            formula=formula,
+        )
+    f = finding_against_limit(
+        rule,
+        response.model,
+        zeta,
+        limit,
+        "%",
+        scale=100,
+        rtol=1e-9,
+        reason=f"{base}; the {response.model} run used ζ = {zeta * 100:.4g} % (source: {response.damping.get('source', context.damping_source) or 'not stated'})",
+        formula=formula,
+        governing=Governing(model=response.model),
+    )
+    if f.status == "fail":
+        f.reason += (
+            "; Table 6.6 gives lower-bound values for design: a higher ζ needs justification "
+            "(6.4.6.3.1) — record a justified value in an overlay"
+        )
+    return f
+
+
+def check_additional_damping(
+    context: CheckContext, response: Response, ruleset: RuleSet
+) -> Finding | None:
+    """EN 1991-2 6.4.6.3.1(3), eq. (6.13): Δζ only with moving forces and L < L_max.
+
+    For several spans the largest Δζ allowed is the smallest Δζ(L_i) over the spans (0 where a
+    span reaches L_max), the conservative reading the pipeline also uses. Returns None for a
+    model that used no Δζ and is not the Δζ model.
+    """
+    rule = ruleset["en1991-2.additional-damping"]
+    dz = as_float(response.damping.get("delta_zeta")) or 0.0
+    L_max = rule.param("L_max")
+    gov = Governing(model=response.model)
+    if response.model not in rule.applies.get("models", MF_MODELS):
+        if dz <= 0:
+            return None
+        return make_finding(
+            rule, "fail", response.model, value=dz * 100, limit=0.0,
+            unit="%", governing=gov,
+            reason="Δζ is for moving-force models only; it must not be added to a "
+            "vehicle–bridge interaction model (the interaction is modelled)",
+        )  # fmt: skip
+    if dz == 0 and response.model == "moving-force":
+        return None
+    per_span = {L: additional_damping(L, ruleset) for L in context.spans_m}
+    allowed = min(per_span.values())
+    spans = ", ".join(f"Δζ({L:g} m) = {v * 100:.3g} %" for L, v in per_span.items())
+    long = [L for L in context.spans_m if L >= L_max]
+    if long and dz == 0:
+        return make_finding(
+            rule, "not-applicable", response.model, governing=gov,
+            reason=f"Δζ (eq. 6.13) applies to L < {L_max:g} m only; span(s) of "
+            f"{', '.join(f'{L:g}' for L in long)} m, so the {response.model} run used none",
+        )  # fmt: skip
+    reason = (
+        f"eq. (6.13): {spans}; largest allowed {allowed * 100:.3g} %; the run used {dz * 100:.3g} %"
+    )
+    if long:
+        reason += f"; Δζ applies to L < {L_max:g} m only"
+    return finding_against_limit(
+        rule,
+        response.model,
+        dz,
+        allowed,
+        "%",
+        scale=100,
+        rtol=1e-6,
+        atol=1e-12,
+        governing=gov,
+        formula=rule.formula.text,
+        reason=reason,
+    )
+
+
+def _speeds_kmh(response: Response) -> np.ndarray:
+    speeds = response.info.get("speeds_kmh")
+    if speeds is None and "speed_kmh" in response.envelopes.columns:
+        speeds = response.envelopes["speed_kmh"].dropna().unique()
+    return np.sort(np.asarray(speeds if speeds is not None else [], dtype=float))
+
+
+def check_speed_range(context: CheckContext, response: Response, ruleset: RuleSet) -> Finding:
+    """EN 1991-2 6.4.6.2: the speeds analysed cover v_min to 1.2 × the line speed."""
+    rule = ruleset["en1991-2.speed-range"]
+    v_lo, v_hi = speed_range(context.max_line_speed_ms, ruleset)
+    lo_k, hi_k = v_lo * KMH, v_hi * KMH
+    speeds = _speeds_kmh(response)
+    gov = Governing(model=response.model)
+    if speeds.size == 0:
+        return make_finding(
+            rule,
+            "not-assessed",
+            response.model,
+            governing=gov,
+            reason="the response lists no speeds",
+        )
+    tol = 1e-6
+    factor = rule.param("design_speed_factor")
+    # (value, limit, message) of each bound the speeds miss; the first one is shown as the
+    # finding's value against its limit, so the numbers printed are those of a failing bound
+    misses: list[tuple[float, float, str]] = []
+    if speeds[0] > lo_k + tol:
+        misses.append(
+            (
+                float(speeds[0]),
+                lo_k,
+                f"the lowest speed {speeds[0]:g} km/h is above v_min = {lo_k:g} km/h",
+            )
+        )
+    if speeds[-1] < hi_k - tol:
+        misses.append(
+            (
+                float(speeds[-1]),
+                hi_k,
+                f"the highest speed {speeds[-1]:g} km/h is below {factor:g} × V = {hi_k:g} km/h",
+            )
+        )
+    details: dict[str, Any] = {
+        "speeds_min_kmh": float(speeds[0]),
+        "speeds_max_kmh": float(speeds[-1]),
+        "v_min_kmh": lo_k,
+        "v_max_kmh": hi_k,
+    }
+    if speeds.size > 1:
+        details["largest_step_kmh"] = float(np.max(np.diff(speeds)))
+    details["resonant_speeds"] = _resonant(context, response, (v_lo, v_hi), speeds, ruleset)
+    if misses:
+        value, limit, _ = misses[0]
+        reason = "; ".join(m for _, _, m in misses)
+    else:
+        value, limit = float(speeds[-1]), hi_k
+        reason = (
+            f"speeds {speeds[0]:g}–{speeds[-1]:g} km/h cover {lo_k:g}–{hi_k:g} km/h "
+            "(the speed step is not fixed by the CEN text)"
+        )
+    return make_finding(
+        rule,
+        "fail" if misses else "pass",
+        response.model,
+        value=value,
+        limit=limit,
+        unit="km/h",
+        reason=reason,
+        governing=gov,
+        details=details,
+    )
+
+
+def _resonant(context, response, v_range, speeds_kmh, ruleset) -> list[dict[str, Any]]:
+    """Resonant speeds of the HSLM-A coach lengths (eq. 6.9) and the nearest speed analysed."""
+    n0 = _n0(context, [response])
+    if n0 is None:
+        return []
+    out = []
+    for row in ruleset["en1991-2.hslm-a"].table.rows:
+        for v in resonant_speeds(n0, row["D"], v_range, ruleset):
+            near = float(speeds_kmh[np.argmin(np.abs(speeds_kmh - v * KMH))])
+            out.append({"train": f"HSLM-{row['train']}", "v_kmh": v * KMH, "nearest_kmh": near})
+    return out
+
+
+def check_hslm_selection(
+    context: CheckContext, responses: Sequence[Response], ruleset: RuleSet
+) -> Finding:
+    """EN 1991-2 6.4.6.1.1, Table 6.4: the analysis includes the HSLM trains required."""
+    rule = ruleset["en1991-2.hslm-selection"]
+    required, why = hslm_required(context, ruleset)
+    if not required:
+        return make_finding(rule, "info", value="HSLM not required", reason=why, required=False)
+    analysed: set[str] = set()
+    for r in responses:
+        if "train" in r.envelopes.columns:
+            analysed |= hslm_names(r.envelopes["train"].dropna())
+    missing = [t for t in required if t not in analysed]
+    if not responses:
+        return make_finding(rule, "not-assessed", reason=f"no dynamic analysis was run; {why}")
+    if missing:
+        return make_finding(
+            rule,
+            "not-assessed",
+            value=float(len(required) - len(missing)),
+            limit=float(len(required)),
+            unit="trains",
+            reason=f"{why}; not analysed: {', '.join(missing)}",
+            details={"missing": missing},
+        )
+    return make_finding(
+        rule,
+        "pass",
+        value=float(len(required)),
+        limit=float(len(required)),
+        unit="trains",
+        reason=why,
+        details={"required": required},
+    )
+
+
+def _formula_rows(rule: Any, **columns: np.ndarray) -> np.ndarray:
+    """A rule's formula over whole columns at once; a formula that cannot take arrays (an
+    overlay's conditional expression) is evaluated element by element."""
+    try:
+        out = np.asarray(rule.formula(**columns), dtype=float)
+        if out.shape == next(iter(columns.values())).shape:
+            return out
+    except (ValueError, TypeError):  # FormulaError is a ValueError
+        pass
+    return np.frompyfunc(
+        lambda *a: rule.formula(**dict(zip(columns, a, strict=True))), len(columns), 1
+    )(*columns.values()).astype(float)
+
+
+def check_design_load_effect(
+    context: CheckContext, responses: Sequence[Response], ruleset: RuleSet, effect: str
+) -> Finding:
+    """EN 1991-2 6.4.6.5(3), eq. (6.15): the dynamic route against Φ × α × (LM71 "+" SW/0).
+
+    Informative (status ``info``): the value is the largest (1 + φ′dyn + φ″/2) × static effect
+    of an HSLM/RT train over the speeds; the limit field holds the static route. The finding
+    says which governs the design of the deck for that effect.
+    """
+    rule = ruleset["en1991-2.design-load-effect"]
+    stat_col, phi_col, loc_col, unit = {
+        "deflection": ("deck_disp_static_max_m", "phi_dyn", "deck_disp_location_m", "m"),
+        "moment": ("moment_static_max_nm", "phi_dyn_moment", None, "N·m"),
+    }[effect]
+    n0 = _n0(context, responses)
+    df = dynamic_factor(context, ruleset)
+    best: tuple[float, Response, pd.Series, float] | None = None
+    phi2_at: dict[float, float] = {}  # φ″ per speed [km/h]
+    for r in responses:
+        if (
+            r.model not in MF_MODELS
+            or not (has_column(r, stat_col) and has_column(r, phi_col))
+            or n0 is None
+        ):
+            continue
+        env = r.envelopes
+        y = pd.to_numeric(env[stat_col], errors="coerce").to_numpy(float)
+        p = pd.to_numeric(env[phi_col], errors="coerce").to_numpy(float)
+        v = env["speed_kmh"].to_numpy(float)
+        ok = np.isfinite(y) & np.isfinite(p)
+        if not ok.any():
+            continue
+        for speed in np.unique(v[ok]):
+            if speed not in phi2_at:
+                phi2_at[speed] = phi_double_prime(speed / KMH, df.L_phi_m, n0, ruleset)
+        p2 = np.array([phi2_at.get(s, np.nan) for s in v])
+        val = _formula_rows(rule, phi_dyn=p, phi_double_prime=p2, y_stat=y)
+        val = np.where(ok, val, -np.inf)
+        i = int(np.argmax(val))  # the first of equal maxima, as the row loop kept
+        if best is None or val[i] > best[0]:
+            best = (float(val[i]), r, env.iloc[i], float(p2[i]))
+    static = _static_route(context, df, effect, ruleset)
+    if best is None:
+        why = (
+            "n0 unknown"
+            if n0 is None
+            else f"no moving-force envelope with {stat_col} and {phi_col}"
+        )
+        return make_finding(
+            rule,
+            "not-assessed",
+            effect,
+            reason=why,
+            required=False,
+            limit=static[0] if static else None,
+            unit=unit,
+        )
+    val, r, row, p2 = best
+    details: dict[str, Any] = {
+        "phi_dyn": float(row[phi_col]),
+        "phi_double_prime": p2,
+        "y_stat": float(row[stat_col]),
+    }
+    if static is None:
+        return make_finding(
+            rule,
+            "info",
+            effect,
+            value=val,
+            unit=unit,
+            formula=rule.formula.text,
+            governing=governing_of(r, row, loc_col),
+            required=False,
+            details=details,
+            reason="dynamic route only: no LM71 static effects were supplied for the static route",
+        )
+    s_val, s_text = static
+    gov = (
+        "the dynamic route (HSLM/RT) governs"
+        if val > s_val
+        else "the static route Φ × α × LM71 governs"
+    )
+    details.update(
+        {
+            "static_route": s_val,
+            "static_route_text": s_text,
+            "ratio": val / s_val if s_val else None,
+        }
+    )
+    return make_finding(
+        rule,
+        "info",
+        effect,
+        value=val,
+        limit=s_val,
+        unit=unit,
+        formula=rule.formula.text,
+        governing=governing_of(r, row, loc_col),
+        required=False,
+        details=details,
+        reason=f"{gov}: (1 + φ′dyn + φ″/2) × {row['train']} = {val:.4g} {unit} vs {s_text}",
+    )
+
+
+def classified_models(context: CheckContext, with_sw2: bool) -> list[str]:
+    """The static load models of the classified vertical load: LM71, SW/0 (continuous decks)
+    and, if computed and asked for, SW/2."""
+    se = context.static_effects
+    models = ["LM71"] if "LM71" in se else []
+    if context.continuous and "SW/0" in se:
+        models.append("SW/0")
+    if with_sw2 and "SW/2" in se:
+        models.append("SW/2")
+    return models
+
+
+def classified_deflections(
+    context: CheckContext, df: DynamicFactor, models: Sequence[str], ruleset: RuleSet
+) -> list[dict[str, Any]]:
+    """Per span and load model: δ = Φ(span) × α(model) × δ(model), downward positive [m]."""
+    out = []
+    for m in models:
+        eff = context.static_effects[m]
+        a = alpha_factor(context, m, ruleset)
+        for i, (span, ps) in enumerate(zip(context.spans_m, df.per_span, strict=True)):
+            if i >= len(eff.deflection_max_m):
+                continue
+            locs = eff.deflection_location_m
+            out.append(
+                {
+                    "span": i + 1,
+                    "L_m": float(span),
+                    "load_model": m,
+                    "phi": ps.phi,
+                    "alpha": a,
+                    "delta_m": ps.phi * a * eff.deflection_max_m[i],
+                    "location_m": as_float(locs[i]) if i < len(locs) else None,
+                }
+            )
+    return out
+
+
+def _static_route(
+    context: CheckContext, df: DynamicFactor, effect: str, ruleset: RuleSet
+) -> tuple[float, str] | None:
+    """Φ × α × (LM71 "+" SW/0) for one load effect: the more unfavourable of LM71 and SW/0."""
+    models = classified_models(context, with_sw2=False)
+    if not models:
+        return None
+    if effect == "deflection":
+        vals = [
+            (d["delta_m"], d["load_model"], d["alpha"])
+            for d in classified_deflections(context, df, models, ruleset)
+        ]
+    else:
+        vals = [
+            (
+                df.phi
+                * alpha_factor(context, m, ruleset)
+                * context.static_effects[m].moment_max_nm,
+                m,
+                alpha_factor(context, m, ruleset),
+            )
+            for m in models
+        ]
+    if not vals:
+        return None
+    v, m, a = max(vals)
+    return v, f"{df.symbol} × α × {m} = {v:.4g} (α = {a:g})"

@@ -10,8 +10,7 @@ import pytest
 
 from eurocheck.checks import load_ruleset
 from eurocheck.checks.context import CheckContext
-from eurocheck.checks.en1991_2 import dynamic_analysis_required
-from eurocheck.checks.evaluate import check_dynamic_analysis_required
+from eurocheck.checks.en1991_2 import check_dynamic_analysis_required, dynamic_analysis_required
 
 KMH = 1 / 3.6
 

@@ -12,9 +12,9 @@ import pytest
 
 from eurocheck.checks import load_ruleset
 from eurocheck.checks.context import FigureA23Table, IrregularityProfile
+from eurocheck.checks.en13848 import bandpass, classify_profile
+from eurocheck.checks.en14363 import wheel_force_indices
 from eurocheck.checks.evaluate import evaluate_checks
-from eurocheck.checks.running_safety import wheel_force_indices
-from eurocheck.checks.track_quality import bandpass, classify_profile
 from eurocheck.response import StaticEffects
 
 from .test_checks_evaluate import by_id, ctx, mf_response, ttbi_response

@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from eurocheck.checks import evaluate as checks
 from eurocheck.checks import load_ruleset
+from eurocheck.checks.en1990_a2 import frequency_cutoff
 from eurocheck.pipeline import run_case
 from eurocheck.structure import Support, build_beam, modal_analysis
 
@@ -36,7 +36,7 @@ analysis: {{trains: [{trains}], speeds: {{min: {vmin} km/h, max: {vmax} km/h, st
 def _pipeline_modes(spans, supports, ei=1.6211e10, m=1e4):
     """The pipeline's two passes: cut-off from the first, modes up to it from the second."""
     first = modal_analysis(build_beam(spans, [ei], [m], supports), n_modes=3)
-    cutoff, _ = checks.frequency_cutoff(list(first.frequencies_hz), RS)
+    cutoff, _ = frequency_cutoff(list(first.frequencies_hz), RS)
     beam = build_beam(spans, [ei], [m], supports, max_frequency_hz=cutoff)
     return first, cutoff, modal_analysis(beam, max_frequency_hz=cutoff)
 

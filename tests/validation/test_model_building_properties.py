@@ -25,8 +25,8 @@ from hypothesis import strategies as st
 
 import eurocheck.pipeline as pipeline
 from eurocheck.case import CaseError
-from eurocheck.checks import evaluate as checks
 from eurocheck.checks import load_ruleset
+from eurocheck.checks.en1990_a2 import frequency_cutoff
 from eurocheck.solvers.moving_force import DT_TOLERANCE, solve_moving_force
 from eurocheck.structure.modal import CUTOFF_RTOL, modal_analysis
 from eurocheck.trains.train import Train
@@ -140,7 +140,7 @@ def test_model_building_keeps_the_cutoff_mode_and_accepts_only_converged_steps(m
     # the cut-off mode is kept: every natural frequency of the final model at or below the
     # cut-off (which is at least the EN value from its own first three modes) is analysed
     f_all = modal_analysis(beam, n_modes=len(modes.frequencies_hz) + 3).frequencies_hz
-    cutoff, _ = checks.frequency_cutoff(list(f_all[:3]), RS)
+    cutoff, _ = frequency_cutoff(list(f_all[:3]), RS)
     assert modes.cutoff_hz >= cutoff * (1 - 1e-6)
     assert len(modes.frequencies_hz) >= 3
     wanted = int(np.sum(f_all <= modes.cutoff_hz * (1 + CUTOFF_RTOL)))

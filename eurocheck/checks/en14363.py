@@ -1,9 +1,11 @@
-"""Running safety from a vehicle–bridge interaction (TTBI) run: EN 14363 / EN 14067-6 indices.
+"""EN 14363 (with EN 14067-6): running safety from a vehicle–bridge interaction (TTBI) run.
 
-The indices of a 2D vertical model (EN 14363 / UIC 518 as known): the wheel-unloading ratio ΔQ/Q0 from the
-low-pass filtered wheel–rail force, the maximum wheel force against Q_lim, and contact loss.
-:func:`wheel_force_indices` computes them from a force time history (for a TTBI solver to fill
-its envelope columns); :func:`check_running_safety` turns envelope columns into findings.
+The indices of a 2D vertical model (EN 14363 / UIC 518 as known): the wheel-unloading ratio
+ΔQ/Q0 from the low-pass filtered wheel–rail force (against the EN 14363 limit, with the EN 14363
+transient and EN 14067-6 crosswind reference levels), the maximum wheel force against Q_lim,
+and contact loss. :func:`wheel_force_indices` computes them from a force time history (for a
+TTBI solver to fill its envelope columns); :func:`check_running_safety` turns envelope columns
+into findings.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from eurocheck.checks.common import compare, governing_of, has_column, make_finding
+from eurocheck.checks.common import finding_against_limit, governing_of, has_column, make_finding
 from eurocheck.checks.finding import Finding
 from eurocheck.checks.ruleset import RuleSet
 from eurocheck.response import Response
@@ -126,16 +128,13 @@ def check_running_safety(responses: Sequence[Response], ruleset: RuleSet) -> lis
                 "reference_transient": unl.param("reference_transient"),
                 "reference_crosswind_en14067_6": ref09,
             }
-            status, util = compare(val, lim)
             out.append(
-                make_finding(
+                finding_against_limit(
                     unl,
-                    status,
                     r.model,
-                    value=val,
-                    limit=lim,
-                    unit="",
-                    utilisation=util,
+                    val,
+                    lim,
+                    "",
                     governing=governing_of(r, row),
                     details={"levels": refs, **{k: val <= v for k, v in refs.items()}},
                     reason=(
@@ -166,35 +165,19 @@ def check_running_safety(responses: Sequence[Response], ruleset: RuleSet) -> lis
         else:
             row = r.governing("wheel_force_max_n")
             val = float(row["wheel_force_max_n"])
-            if q_lim is None:
-                out.append(
-                    make_finding(
-                        fmax,
-                        "info",
-                        r.model,
-                        value=val,
-                        unit="N",
-                        governing=governing_of(r, row),
-                        required=False,
-                        reason="Q_lim is not encoded (recalled [R]); "
-                        "give it in an overlay to make this a pass/fail check",
-                    )
+            out.append(
+                finding_against_limit(
+                    fmax,
+                    r.model,
+                    val,
+                    q_lim,
+                    "N",
+                    governing=governing_of(r, row),
+                    reason="20 Hz filtered maximum wheel force against the user's Q_lim",
+                    reason_if_unknown="Q_lim is not encoded (recalled [R]); "
+                    "give it in an overlay to make this a pass/fail check",
                 )
-            else:
-                status, util = compare(val, q_lim)
-                out.append(
-                    make_finding(
-                        fmax,
-                        status,
-                        r.model,
-                        value=val,
-                        limit=q_lim,
-                        unit="N",
-                        utilisation=util,
-                        governing=governing_of(r, row),
-                        reason="20 Hz filtered maximum wheel force against the user's Q_lim",
-                    )
-                )
+            )
         if has_column(r, "contact_loss_max_s"):
             row = r.governing("contact_loss_max_s")
             val = float(row["contact_loss_max_s"])
@@ -208,36 +191,20 @@ def check_running_safety(responses: Sequence[Response], ruleset: RuleSet) -> lis
                 + (f", {details['count']:g} events" if "count" in details else "")
                 + (f", {details['total_s']:g} s in total" if "total_s" in details else "")
             )
-            if limit is None:
-                out.append(
-                    make_finding(
-                        loss,
-                        "info",
-                        r.model,
-                        value=val,
-                        unit="s",
-                        governing=governing_of(r, row),
-                        required=False,
-                        details=details,
-                        reason=text + "; no limit is known ([X]); an overlay may set max_duration",
-                    )
+            out.append(
+                finding_against_limit(
+                    loss,
+                    r.model,
+                    val,
+                    limit,
+                    "s",
+                    governing=governing_of(r, row),
+                    details=details,
+                    reason=text + " against the user's max_duration",
+                    reason_if_unknown=text
+                    + "; no limit is known ([X]); an overlay may set max_duration",
                 )
-            else:
-                status, util = compare(val, limit)
-                out.append(
-                    make_finding(
-                        loss,
-                        status,
-                        r.model,
-                        value=val,
-                        limit=limit,
-                        unit="s",
-                        utilisation=util,
-                        governing=governing_of(r, row),
-                        details=details,
-                        reason=text + " against the user's max_duration",
-                    )
-                )
+            )
         else:
             out.append(
                 make_finding(
