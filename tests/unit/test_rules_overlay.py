@@ -9,8 +9,7 @@ import pytest
 from eurocheck.checks import RuleError, load_ruleset
 from eurocheck.checks.evaluate import evaluate_checks
 from eurocheck.checks.overlay import annex_names
-
-from .test_checks_evaluate import by_id, ctx, mf_response
+from tests.checks.factories import by_id, ctx, mf_response
 
 
 def write(tmp_path: Path, name: str, text: str) -> Path:
@@ -179,7 +178,7 @@ def test_base_rule_files_reject_unknown_keys(tmp_path, monkeypatch):
 
 def test_comfort_level_overlay(tmp_path):
     # 'good' (1.3 m/s²) required: a car-body acceleration of 1.2 m/s² now passes
-    from .test_checks_evaluate import ttbi_response
+    from tests.checks.factories import ttbi_response
 
     good = write(
         tmp_path,
