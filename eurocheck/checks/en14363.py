@@ -93,7 +93,9 @@ def wheel_force_indices(
 
 
 def check_running_safety(responses: Sequence[Response], ruleset: RuleSet) -> list[Finding]:
-    """EN 14363 wheel unloading, maximum wheel force and contact loss, per TTBI response.
+    """EN 14363 (EN 14067-6 reference levels): wheel unloading, wheel force, contact loss.
+
+    One finding per criterion and TTBI response.
 
     Responses without wheel–rail forces (the moving-force model) give one not-applicable
     finding per criterion.

@@ -593,6 +593,7 @@ MF_MODELS = ("moving-force", "moving-force+additional-damping")
 
 
 def _n0(context: CheckContext, responses: Sequence[Response]) -> float | None:
+    """EN 1991-2 6.4.4: n0, as given or the lowest frequency computed (None if neither)."""
     if context.n0_or_first_mode_hz is not None:
         return context.n0_or_first_mode_hz
     for r in responses:
@@ -822,6 +823,7 @@ def check_additional_damping(
 
 
 def _speeds_kmh(response: Response) -> np.ndarray:
+    """EN 1991-2 6.4.6.2: the speeds a response analysed [km/h], ascending."""
     speeds = response.info.get("speeds_kmh")
     if speeds is None and "speed_kmh" in response.envelopes.columns:
         speeds = response.envelopes["speed_kmh"].dropna().unique()
