@@ -54,7 +54,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -73,7 +73,13 @@ from eurocheck.track.system import (
 )
 from eurocheck.trains.vehicles import GRAVITY_M_S2, TrainMatrices, VehicleTrain
 
-__all__ = ["DEFAULT_APPROACH_M", "EXTRA_TRACK_SLEEPERS", "TTBIResult", "solve_ttbi"]
+__all__ = [
+    "DEFAULT_APPROACH_M",
+    "EXTRA_TRACK_SLEEPERS",
+    "HertzContact",
+    "TTBIResult",
+    "solve_ttbi",
+]
 
 #: Default distance of the first wheelset before the bridge at t = 0 with a modelled track [m]
 #: (TTB-2D ``Calc.Profile.minL_Approach = 30``).
@@ -83,6 +89,54 @@ DEFAULT_APPROACH_M = 30.0
 EXTRA_TRACK_SLEEPERS = 10
 
 GAMMA, BETA = 0.5, 0.25
+
+
+@dataclass(frozen=True)
+class HertzContact:
+    """Wheel–rail Hertz contact constants: thesis §2.1.2, eqs. (2.7)–(2.8).
+
+    ``Q = C_H δ^(3/2)`` with ``C_H = 2 E (R_w R_r)^(1/4) / (3 (1 - ν²))`` (eq. 2.7), linearised at
+    the static wheel load ``Q0``: ``k_C = 3/2 Q0^(1/3) C_H^(2/3)`` (eq. 2.8, after Dinh et al.
+    2009). The thesis states the formula, not the values; the defaults are assumptions:
+
+    * ``E = 2.1e11 Pa``, ``ν = 0.3``: the steel constants of EN 1993-1-1 §3.2.6, taken for the
+      wheel and rail steel (assumption).
+    * ``R_w = 0.46 m``: a 920 mm nominal wheel diameter (assumption, a common high-speed wheel).
+    * ``R_r = 0.30 m``: the 300 mm crown radius of the 60E1 (UIC 60) rail head (assumption).
+
+    With these, ``C_H = 9.38e10 N/m^1.5``: ``Q = 487 kN`` at ``δ = 0.3 mm``, as the curve of thesis
+    Figure 2.2 (0–500 kN over 0–0.3 mm), and ``k_C = 1.44e9 N/m`` per wheel at 100 kN.
+
+    Parameters
+    ----------
+    youngs_modulus_pa, poisson_ratio
+        Wheel and rail steel [Pa], [-].
+    wheel_radius_m, rail_radius_m
+        Rolling radius of the wheel and transverse radius of the rail head [m].
+    wheels_per_wheelset
+        Wheel–rail contacts lumped in one wheelset of the 2D model (2: both rails together,
+        as the track models of :mod:`eurocheck.track`); the wheelset load is shared equally.
+    """
+
+    youngs_modulus_pa: float = 2.1e11
+    poisson_ratio: float = 0.3
+    wheel_radius_m: float = 0.46
+    rail_radius_m: float = 0.30
+    wheels_per_wheelset: int = 2
+
+    @property
+    def hertz_constant(self) -> float:
+        """``C_H`` of eq. (2.7) [N/m^1.5]."""
+        e, nu = self.youngs_modulus_pa, self.poisson_ratio
+        return 2 * e * (self.wheel_radius_m * self.rail_radius_m) ** 0.25 / (3 * (1 - nu * nu))
+
+    def wheelset_stiffness_n_m(self, wheelset_load_n: np.ndarray) -> np.ndarray:
+        """Linearised contact stiffness of a wheelset, eq. (2.8) per wheel at its share of the
+        static wheelset load, times the wheels of the wheelset [N/m]."""
+        q = np.asarray(wheelset_load_n, dtype=float) / self.wheels_per_wheelset
+        if np.any(q <= 0):
+            raise ValueError("Hertz contact needs positive static wheel loads")
+        return self.wheels_per_wheelset * 1.5 * np.cbrt(q) * self.hertz_constant ** (2.0 / 3.0)
 
 
 @dataclass
@@ -112,6 +166,9 @@ class TTBIResult:
         Model and solver facts: DOFs, steps, dt, speed, method, wall times, damping, and
         ``contact_tension`` (True if any contact force went tensile: rigid contact does not
         model contact loss, the result is then only indicative).
+    contact_loss_s
+        Hertz contact only (``None`` for rigid contact): total time every wheelset spent out of
+        contact (zero contact force) [s], (n_wheels).
     """
 
     t_s: np.ndarray
@@ -125,6 +182,7 @@ class TTBIResult:
     body_names: tuple[str, ...]
     body_acc_ms2: np.ndarray
     info: dict = field(default_factory=dict)
+    contact_loss_s: np.ndarray | None = None
 
     @property
     def deck_disp_min_m(self) -> np.ndarray:
@@ -306,6 +364,9 @@ def solve_ttbi(
     method: str = "woodbury",
     gravity_m_s2: float = GRAVITY_M_S2,
     reference_frequencies_hz: tuple[float, float] | None = None,
+    contact: str = "rigid",
+    hertz: HertzContact | None = None,
+    max_contact_iterations: int = 50,
 ) -> TTBIResult:
     """One passage of a train over the bridge with vehicle–track–bridge interaction: rigid
     wheel–rail contact, thesis §2.1.1 eqs. (2.2)–(2.6), Newmark average acceleration.
@@ -346,6 +407,16 @@ def solve_ttbi(
         Gravitational acceleration [m/s²].
     reference_frequencies_hz
         Rayleigh reference frequencies [Hz]; default the first two of the bare bridge.
+    contact
+        ``"rigid"`` (thesis §2.1.1, eqs. 2.2–2.6) or ``"hertz"``: a linearised Hertz spring per
+        wheelset that acts only in compression, with the contact state iterated within every
+        step (thesis §2.1.2, eqs. 2.9–2.13, Figure 2.3); the wheelsets are then DOFs of their
+        own and must have a mass or a primary suspension.
+    hertz
+        Hertz constants for ``contact="hertz"``; default :class:`HertzContact` ().
+    max_contact_iterations
+        Limit of the contact-state iterations within one step (Figure 2.3); a step that does
+        not settle keeps its last state and is counted in ``info["contact_unsettled_steps"]``.
 
     Returns
     -------
@@ -363,6 +434,8 @@ def solve_ttbi(
         raise ValueError("speed and time step must be positive")
     if method not in ("woodbury", "splu"):
         raise ValueError(f"method must be 'woodbury' or 'splu', got {method!r}")
+    if contact not in ("rigid", "hertz"):
+        raise ValueError(f"contact must be 'rigid' or 'hertz', got {contact!r}")
     L = bridge.length_m
     train_len = train.length_m
     x0 = (0.0 if track is None else -DEFAULT_APPROACH_M) if x_start_m is None else x_start_m
@@ -418,6 +491,27 @@ def solve_ttbi(
         else:
             r, r1, r2 = (np.asarray(q, dtype=float) for q in profile.evaluate(xw))
         return on, dofs, N0, N1, N2, r, r1, r2
+
+    if contact == "hertz":
+        return _hertz_passage(
+            _Passage(
+                S=S,
+                tm=tm,
+                speed_ms=v,
+                dt_s=dt_s,
+                t_s=t,
+                x_front_m=xf,
+                points_m=pts,
+                deck_rows=Pb,
+                wheels_at=wheels_at,
+                gravity_m_s2=gravity_m_s2,
+                method=method,
+                reference_frequencies_hz=freqs,
+                t_wall0=t_wall0,
+            ),
+            hertz or HertzContact(),
+            max_contact_iterations,
+        )
 
     fV_const = tm.gravity_n
 
@@ -552,6 +646,7 @@ def solve_ttbi(
     t_loop = time.perf_counter() - t_loop0
 
     info = {
+        "contact": "rigid",
         "method": method,
         "speed_ms": v,
         "dt_s": dt_s,
@@ -590,4 +685,285 @@ def solve_ttbi(
         body_names=body_names,
         body_acc_ms2=body_h,
         info=info,
+    )
+
+
+@dataclass
+class _Passage:
+    """What both contact models share: the system, the train, the time grid and outputs."""
+
+    S: TrackBridgeSystem
+    tm: TrainMatrices
+    speed_ms: float
+    dt_s: float
+    t_s: np.ndarray
+    x_front_m: np.ndarray
+    points_m: np.ndarray
+    deck_rows: sp.csr_matrix
+    wheels_at: Callable
+    gravity_m_s2: float
+    method: str
+    reference_frequencies_hz: tuple[float, float]
+    t_wall0: float
+
+
+def _vehicle_with_wheelsets(
+    tm: TrainMatrices, gravity_m_s2: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """M, C, K and gravity load of the bodies *and* the wheelsets (thesis §2.1.2: with Hertz
+    contact "both the DOFs of the suspended vehicle bodies and the wheel DOFs are included in
+    the vehicle part of the matrices"). Wheelset DOFs follow the body DOFs, front first."""
+    nb, nw = tm.n_dofs, tm.n_wheels
+    n = nb + nw
+    NV = tm.wheel_rows
+    M = np.zeros((n, n))
+    M[:nb, :nb] = tm.M
+    M[nb:, nb:] = np.diag(tm.wheel_mass_kg)
+    mats = []
+    for body, coef in ((tm.K, tm.kp_n_m), (tm.C, tm.cp_ns_m)):
+        X = np.zeros((n, n))
+        X[:nb, :nb] = body  # already holds N_Vᵀ k_p N_V
+        X[:nb, nb:] = -NV.T * coef[None, :]
+        X[nb:, :nb] = -coef[:, None] * NV
+        X[nb:, nb:] = np.diag(coef)
+        mats.append(X)
+    f = np.concatenate([tm.gravity_n, -(tm.wheel_mass_kg * gravity_m_s2 + tm.applied_loads_n)])
+    return M, mats[1], mats[0], f
+
+
+def _assemble_contacts(
+    n: int, nv: int, wdof: np.ndarray, dofs: np.ndarray, N0: np.ndarray, k: np.ndarray
+) -> sp.csc_matrix:
+    """``Σ k_C d dᵀ`` with ``d = e_wheel - Nᵀ`` (eqs. 2.11–2.12) as a sparse (n × n) matrix;
+    ``wdof`` the wheelset DOFs, ``dofs`` / ``N0`` the rail element DOFs and shape functions
+    (structure DOFs offset by ``nv``)."""
+    if wdof.size == 0:
+        return sp.csc_matrix((n, n))
+    idx = np.column_stack([wdof, nv + dofs])  # (na × 5)
+    coef = np.column_stack([np.ones(wdof.size), -N0])
+    rows = np.repeat(idx, 5, axis=1).ravel()
+    cols = np.tile(idx, (1, 5)).ravel()
+    vals = (k[:, None, None] * coef[:, :, None] * coef[:, None, :]).ravel()
+    return sp.coo_matrix((vals, (rows, cols)), shape=(n, n)).tocsc()
+
+
+def _hertz_passage(p: _Passage, hertz: HertzContact, max_iter: int) -> TTBIResult:
+    """Time integration with linearised Hertz contact and contact loss: thesis §2.1.2,
+    eqs. (2.9)–(2.13), Figure 2.3.
+
+    Per wheelset i the contact spring ``k_C`` joins the wheelset DOF to the rail element under
+    it: compression ``δ_i = N_i u_T + r_i - u_w,i`` (upward positive displacements), force
+    ``Q_i = k_C δ_i`` if ``δ_i > 0`` else 0 (eq. 2.9). Its stiffness ``k_C d dᵀ`` with
+    ``d = e_w - Nᵀ`` (eqs. 2.11–2.12) and load ``k_C r d`` (eq. 2.13) are a symmetric rank-one
+    update per wheelset in contact, so with ``y = A0⁻¹ b`` (the constant factorisation of the
+    vehicle and track–bridge blocks) and ``G = Dᵀ A0⁻¹ D`` between the wheelsets:
+
+        Q_a = (diag(1/k_C) + G_aa)⁻¹ (r - Dᵀ y)_a,   u = y + A0⁻¹ D_a Q_a,
+
+    and the compression of every wheelset is ``δ = (r - Dᵀ y) - G_{:,a} Q_a``. The contact set
+    ``a`` starts from the previous step and is updated (``δ > 0``) until it no longer changes
+    (Figure 2.3); each iteration costs a small dense solve, the state vector one solve with
+    ``A0`` at the end. ``method="splu"`` instead assembles and factorises the full matrix for
+    every iteration (the reference path). A wheelset off the modelled rail is in contact with
+    rigid ground (``d = e_w``).
+    """
+    S, tm, v, dt = p.S, p.tm, p.speed_ms, p.dt_s
+    nb, nw, nS = tm.n_dofs, tm.n_wheels, S.n_dofs
+    nV = nb + nw
+    n = nV + nS
+    if np.any((tm.wheel_mass_kg <= 0) & (tm.kp_n_m <= 0)):
+        raise ValueError(
+            "Hertz contact needs a wheelset mass or a primary suspension on every wheelset"
+        )
+    MV, CV, KV, fV0 = _vehicle_with_wheelsets(tm, p.gravity_m_s2)
+    kc = hertz.wheelset_stiffness_n_m(tm.static_wheel_loads_n)
+    wdof = nb + np.arange(nw)
+    a0 = 1.0 / (BETA * dt**2)
+    a1 = GAMMA / (BETA * dt)
+    a2 = 1.0 / (BETA * dt)
+    a3 = 1.0 / (2 * BETA) - 1.0
+    b2 = GAMMA / BETA - 1.0
+    b3 = dt * (GAMMA / (2 * BETA) - 1.0)
+
+    # ---- Static equilibrium at the start, every wheelset in contact ----
+    on, dofs, N0, _, _, r, r1, _ = p.wheels_at(0)
+    K0 = sp.block_diag((sp.csc_matrix(KV), S.K), format="csc") + _assemble_contacts(
+        n, nV, wdof, dofs, N0, kc
+    )
+    F = np.zeros(n)
+    F[:nV] = fV0
+    F[wdof] += kc * r
+    np.add.at(F, nV + dofs, -(kc * r)[:, None] * N0)
+    t_f0 = time.perf_counter()
+    u = spla.splu(K0, permc_spec="COLAMD").solve(F)
+    # The wheelsets already run along the profile: u̇_w = v r' (the rigid-contact constraint of
+    # eq. 2.2 with the track at rest), else a sloped profile under the start position would be
+    # an impact on the stiff contact spring; the accelerations follow from the equation of
+    # motion (M is diagonal in the vehicle block; massless wheelsets start at rest).
+    vel = np.zeros(n)
+    acc = np.zeros(n)
+    mdiag = np.diag(MV)
+    heavy = tm.wheel_mass_kg > 0
+    vel[wdof[heavy]] = v * r1[heavy]
+    ok = mdiag > 0
+    acc[:nV][ok] = -(CV @ vel[:nV])[ok] / mdiag[ok]
+
+    def compression(u: np.ndarray, dofs: np.ndarray, N0: np.ndarray, r: np.ndarray):
+        return np.einsum("ij,ij->i", N0, u[nV:][dofs]) + r - u[wdof]
+
+    delta0 = compression(u, dofs, N0, r)
+    active = delta0 > 0
+    if not active.all():
+        raise ValueError("a wheelset is not in contact in the static equilibrium at the start")
+
+    AV = KV + a0 * MV + a1 * CV
+    AS = (S.K + a0 * S.M + a1 * S.C).tocsc()
+    solver = _SymmetricSolver(AS)
+    t_fact = time.perf_counter() - t_f0
+    AVinv = np.linalg.inv(AV)
+    AVinv_w = AVinv[:, wdof]  # (nV × nw)
+    Gvv = AVinv_w[wdof]  # wheelset–wheelset entries of A_V⁻¹
+    A0_full = sp.block_diag((sp.csc_matrix(AV), AS), format="csc") if p.method == "splu" else None
+    MS, CS = S.M.tocsr(), S.C.tocsr()
+    rail_full = np.nonzero(S.rail.dof_index >= 0)[0]
+    node_of = np.full(nS, -1, dtype=int)
+    node_of[S.rail.dof_index[rail_full]] = rail_full // 2
+    cache = _ColumnCache(solver, nS, np.union1d(S.rail.dof_index[rail_full], [0]))
+
+    pts = p.points_m
+    n_t = p.t_s.size
+    disp_h = np.empty((n_t, pts.size))
+    acc_h = np.empty((n_t, pts.size))
+    Q_h = np.empty((n_t, nw))
+    body_dofs = np.concatenate(tm.body_bounce_dofs).astype(int)
+    body_names = tuple(tm.dof_names[i].removesuffix(" bounce") for i in body_dofs)
+    body_h = np.empty((n_t, body_dofs.size))
+    loss_steps = np.zeros(nw, dtype=int)
+    iterations = np.zeros(n_t, dtype=int)
+    unsettled = 0
+
+    def record(k: int, u, acc, Q) -> None:
+        disp_h[k] = p.deck_rows @ u[nV:]
+        acc_h[k] = p.deck_rows @ acc[nV:]
+        Q_h[k] = Q
+        body_h[k] = acc[body_dofs]
+
+    record(0, u, acc, kc * delta0)
+
+    t_loop0 = time.perf_counter()
+    for k in range(1, n_t):
+        A = a0 * u + a2 * vel + a3 * acc
+        B = a1 * u + b2 * vel + b3 * acc
+        on, dofs, N0, _, _, r, _, _ = p.wheels_at(k)
+        b = np.empty(n)
+        b[:nV] = fV0 + MV @ A[:nV] + CV @ B[:nV]
+        b[nV:] = MS @ A[nV:] + CS @ B[nV:]
+        if p.method == "splu":
+            it = 0
+            while True:
+                it += 1
+                a = np.nonzero(active)[0]
+                Aeff = A0_full + _assemble_contacts(n, nV, wdof[a], dofs[a], N0[a], kc[a])
+                rhs = b.copy()
+                rhs[wdof[a]] += kc[a] * r[a]
+                np.add.at(rhs, nV + dofs[a], -(kc[a] * r[a])[:, None] * N0[a])
+                u_new = spla.splu(Aeff.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(rhs)
+                delta = compression(u_new, dofs, N0, r)
+                new = delta > 0
+                if np.array_equal(new, active):
+                    break
+                if it >= max_iter:
+                    unsettled += 1
+                    break
+                active = new
+            Q = np.where(active, kc * delta, 0.0)
+        else:
+            yV = AVinv @ b[:nV]
+            yS = solver.solve(b[nV:])
+            onr = np.nonzero(on)[0]
+            G = Gvv.copy()
+            if onr.size:
+                D = dofs[onr].ravel()
+                NT = np.zeros((4 * onr.size, onr.size))
+                NT[np.arange(4 * onr.size), np.repeat(np.arange(onr.size), 4)] = N0[onr].ravel()
+                G[np.ix_(onr, onr)] += NT.T @ cache.block(D) @ NT
+            g = r - (yV[wdof] - np.einsum("ij,ij->i", N0, yS[dofs]))  # δ of y
+            it = 0
+            while True:
+                it += 1
+                a = np.nonzero(active)[0]
+                if a.size:
+                    Qa = np.linalg.solve(G[np.ix_(a, a)] + np.diag(1.0 / kc[a]), g[a])
+                    delta = g - G[:, a] @ Qa
+                else:
+                    Qa, delta = np.zeros(0), g
+                new = delta > 0
+                if np.array_equal(new, active):
+                    break
+                if it >= max_iter:
+                    unsettled += 1
+                    break
+                active = new
+            Q = np.zeros(nw)
+            Q[a] = Qa
+            yV = yV + AVinv_w[:, a] @ Qa
+            if a.size and np.any(on[a]):
+                fS = np.zeros(nS)
+                np.add.at(fS, dofs[a], -Qa[:, None] * N0[a])
+                yS = yS + solver.solve(fS)
+            u_new = np.concatenate([yV, yS])
+            if k % 256 == 0 and onr.size:
+                cache.drop_below(node_of, int(node_of[dofs[onr].min()]) - 2)
+        iterations[k] = it
+        loss_steps += ~active
+        vel = a1 * u_new - B
+        acc = a0 * u_new - A
+        u = u_new
+        record(k, u, acc, Q)
+    t_loop = time.perf_counter() - t_loop0
+
+    info = {
+        "contact": "hertz",
+        "hertz_constant_n_m1_5": hertz.hertz_constant,
+        "contact_stiffness_n_m": kc,
+        "method": p.method,
+        "speed_ms": v,
+        "dt_s": dt,
+        "n_steps": n_t - 1,
+        "n_dofs": n,
+        "n_vehicle_dofs": nV,
+        "n_track_bridge_dofs": nS,
+        "n_wheels": nw,
+        "counts": dict(S.counts),
+        "track": S.kind,
+        "bridge_rayleigh": S.info.get("bridge_rayleigh"),
+        "rail_rayleigh": S.info.get("rail_rayleigh"),
+        "reference_frequencies_hz": p.reference_frequencies_hz,
+        "x_start_m": float(p.x_front_m[0]),
+        "x_end_m": float(p.x_front_m[-1]),
+        "rail_extent_m": (S.rail.start_m, S.rail.end_m),
+        "factorisation_s": t_fact,
+        "loop_s": t_loop,
+        "columns_computed": cache.computed,
+        "banded_cholesky": solver.banded,
+        "bandwidth": solver.bandwidth,
+        "contact_iterations_max": int(iterations.max()),
+        "contact_iterations_total": int(iterations.sum()),
+        "contact_unsettled_steps": unsettled,
+        "contact_tension": False,
+        "wall_s": time.perf_counter() - p.t_wall0,
+    }
+    return TTBIResult(
+        t_s=p.t_s,
+        x_front_m=p.x_front_m,
+        points_m=pts,
+        deck_disp_m=disp_h,
+        deck_acc_ms2=acc_h,
+        contact_force_n=Q_h,
+        static_wheel_loads_n=tm.static_wheel_loads_n,
+        wheel_offsets_m=tm.wheel_offsets_m,
+        body_names=body_names,
+        body_acc_ms2=body_h,
+        info=info,
+        contact_loss_s=loss_steps * dt,
     )
