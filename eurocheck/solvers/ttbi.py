@@ -66,6 +66,7 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 from eurocheck.structure.beam import BeamModel
 from eurocheck.track.ballasted import BallastedTrack, build_ballasted_system
 from eurocheck.track.profiles import Profile
+from eurocheck.track.slab import SlabTrack, build_slab_system
 from eurocheck.track.system import (
     TrackBridgeSystem,
     bare_bridge_system,
@@ -354,7 +355,7 @@ def solve_ttbi(
     *,
     bridge_damping_ratio: float,
     dt_s: float = 1e-3,
-    track: BallastedTrack | None = None,
+    track: BallastedTrack | SlabTrack | None = None,
     x_start_m: float | None = None,
     x_end_m: float | None = None,
     track_before_m: float | None = None,
@@ -384,8 +385,9 @@ def solve_ttbi(
     dt_s
         Time step [s] (TTB-2D: 1/(2·500 Hz) = 1 ms).
     track
-        Ballasted track parameters (e.g. ``BallastedTrack.zhai_2004()``), or ``None``: the
-        wheels run directly on the bridge beam and on rigid ground off it.
+        Ballasted track (e.g. ``BallastedTrack.zhai_2004()``), slab track (e.g.
+        ``SlabTrack.paper_v()``), or ``None``: the wheels run directly on the bridge beam and on
+        rigid ground off it.
     x_start_m
         Position of the first wheelset at t = 0 from the bridge start [m]. Default 0 without a
         track (the train enters at t = 0) and ``-DEFAULT_APPROACH_M`` with one.
@@ -450,7 +452,8 @@ def solve_ttbi(
         extra = EXTRA_TRACK_SLEEPERS * track.sleeper_spacing_m
         before = max(0.0, -x0 + train_len + extra) if track_before_m is None else track_before_m
         after = max(0.0, x1 - L + extra) if track_after_m is None else track_after_m
-        S = build_ballasted_system(bridge, bridge_damping_ratio, track, before, after, freqs)
+        build = build_slab_system if isinstance(track, SlabTrack) else build_ballasted_system
+        S = build(bridge, bridge_damping_ratio, track, before, after, freqs)
         if x0 - train_len < S.rail.start_m - 1e-9 or x1 > S.rail.end_m + 1e-9:
             raise ValueError(
                 f"the train leaves the modelled track ({S.rail.start_m:.2f}..{S.rail.end_m:.2f}"

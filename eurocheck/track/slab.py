@@ -1,0 +1,402 @@
+"""Ballastless (slab) track on embankment and bridge (thesis §2.3.2, Figure 2.1 (b), Figure 2.8).
+
+Model
+-----
+* Rail: one Euler–Bernoulli beam for both rails together (as :mod:`eurocheck.track.ballasted`;
+  "the rails and fastenings are modelled in the same way as in the ballasted track model",
+  §2.3.2), ``rail_elements_per_fastening`` elements between fastenings, Rayleigh damping
+  ``rail_damping_ratio`` at the bridge's reference frequencies.
+* At every fastening: a rail pad (spring + dashpot) from the rail to the slab beam.
+* Track slab: an Euler–Bernoulli beam ("the track slab is modelled with Euler–Bernoulli beams",
+  §2.3.2), one element per fastening spacing, continuous over the whole modelled length (no
+  joints at the bridge ends: an assumption), Rayleigh damping ``slab_damping_ratio``.
+* Under the slab a continuous spring–dashpot bed: to rigid ground off the bridge (the
+  substructure) and to the deck beam on the bridge (the mortar / elastomer layer, §2.3.2). The
+  bed is integrated exactly along the slab (Gauss–Legendre, 4 points per piece; pieces split
+  at the bridge ends), on the bridge between the slab's and the deck's Hermite fields.
+* Fastenings every ``fastening_spacing_m``, one of them at the start of the bridge (x = 0).
+
+Parameters shipped: :data:`SLAB_PAPER_V`; each value and its source or assumption is listed
+there. The thesis gives for Paper V's slab track only the targets: static track stiffness
+60 MN/m for one rail and a loaded fundamental track frequency of 39 Hz with a 1000 kg wheel on
+one rail; the standard rail pad 22.5 MN/m (DB 1999, UIC 2008a, as the thesis cites them). The bed
+stiffness is calibrated (:func:`calibrate_bed_stiffness`) so the assembled model has
+120 MN/m for both rails (60 MN/m per rail); the 39 Hz is then checked, not tuned.
+
+The 39 Hz of the thesis is ``sqrt(K/m) / 2π`` with K = 60 MN/m and m = 1000 kg (38.98 Hz): the
+wheel mass alone on the track spring. The FE model adds the participating rail and slab mass and
+gives 36.1 Hz (-7 %); with the standard 22.5 MN/m pad, no bed stiffness gives both targets (a
+rigid bed gives 68.9 MN/m and 40.1 Hz), so the static stiffness is the one matched.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import asdict, dataclass, replace
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.optimize import brentq
+
+from eurocheck.structure.beam import (
+    BeamModel,
+    Support,
+    build_beam,
+    element_mass,
+    element_stiffness,
+    hermite,
+)
+from eurocheck.track.ballasted import BallastedTrack, build_ballasted_system
+from eurocheck.track.system import (
+    RunningBeam,
+    TrackBridgeSystem,
+    bridge_reference_frequencies,
+    rayleigh_coefficients,
+)
+
+__all__ = [
+    "SLAB_PAPER_V",
+    "SlabTrack",
+    "build_slab_system",
+    "calibrate_bed_stiffness",
+    "loaded_track_frequency_hz",
+    "static_track_stiffness_n_m",
+]
+
+#: Static track stiffness of Paper V's slab track, one rail [N/m] (thesis §2.3.2).
+PAPER_V_TRACK_STIFFNESS_N_M = 60e6
+#: Loaded fundamental track frequency of Paper V's slab track with 1000 kg per rail [Hz] (§2.3.2).
+PAPER_V_LOADED_FREQUENCY_HZ = 39.0
+
+_SLAB_THICKNESS_M = 0.30  # thesis §2.3.2: "the concrete track slab is about 30 cm thick"
+_SLAB_WIDTH_M = 2.8  # ASSUMPTION: not given in the thesis
+_CONCRETE_E_PA = 33e9  # ASSUMPTION: C30/37, Ecm of EN 1992-1-1 Table 3.1
+_CONCRETE_DENSITY_KG_M3 = 2500.0  # ASSUMPTION: reinforced concrete 25 kN/m³, EN 1991-1-1 Tab. A.1
+
+#: Slab track of Paper V as far as the thesis describes it, both rails lumped (as the ballasted
+#: model). ``bed_stiffness_n_m2`` is the result of :func:`calibrate_bed_stiffness` for 60 MN/m
+#: per rail (tests/unit/test_ttbi_slab.py re-runs the calibration).
+SLAB_PAPER_V: dict[str, float | str] = {
+    "source": (
+        "Arvidsson (2018) thesis Part A §2.3.2 (Paper V's slab track: pad 22.5 MN/m per rail seat "
+        "after DB 1999 / UIC 2008a; track stiffness 60 MN/m and 39 Hz loaded frequency for "
+        "1000 kg, one rail; slab about 30 cm thick, Euler-Bernoulli beam on a continuous bed). "
+        "Rail as the ballasted track (Zhai et al. 2004 via TTB-2D, both rails). ASSUMPTIONS: "
+        "fastening spacing 0.6 m (the ballasted model's sleeper distance, §2.3.1); slab 2.8 m "
+        "wide, C30/37 (Ecm 33 GPa, EN 1992-1-1 Table 3.1), 2500 kg/m3; pad damping of the "
+        "ballasted pad (Zhai 2004); bed damping of the Zhai subballast per metre "
+        "(3.115e4 Ns/m / 0.6 m); mortar layer on the bridge = the embankment bed; rail and slab "
+        "Rayleigh damping 0.1 % (TTB-2D rail). Bed stiffness CALIBRATED to 60 MN/m per rail."
+    ),
+    "rail_e_pa": 2.059e11,
+    "rail_i_m4": 6.434e-5,
+    "rail_mass_kg_m": 121.28,
+    "rail_damping_ratio": 0.001,
+    "pad_stiffness_n_m": 2 * 22.5e6,  # both rails: 22.5 MN/m per rail seat (thesis §2.3.2)
+    "pad_damping_ns_m": 7.5e4,  # ASSUMPTION: Zhai (2004) pad, both rails
+    "fastening_spacing_m": 0.6,  # ASSUMPTION: as the ballasted model (§2.3.1)
+    "slab_e_pa": _CONCRETE_E_PA,
+    "slab_i_m4": _SLAB_WIDTH_M * _SLAB_THICKNESS_M**3 / 12,
+    "slab_mass_kg_m": _SLAB_WIDTH_M * _SLAB_THICKNESS_M * _CONCRETE_DENSITY_KG_M3,
+    "slab_damping_ratio": 0.001,  # ASSUMPTION
+    "bed_stiffness_n_m2": 2.82229e8,  # CALIBRATED: 60 MN/m per rail (101 MN/m³ over 2.8 m)
+    "bed_damping_ns_m2": 3.115e4 / 0.6,  # ASSUMPTION: Zhai (2004) subballast per metre
+    "mortar_stiffness_n_m2": 2.82229e8,  # ASSUMPTION: = the bed (thesis gives no value)
+    "mortar_damping_ns_m2": 3.115e4 / 0.6,  # ASSUMPTION
+}
+
+
+@dataclass(frozen=True)
+class SlabTrack:
+    """Parameters of the slab track (both rails together).
+
+    Parameters
+    ----------
+    rail_e_pa, rail_i_m4, rail_mass_kg_m, rail_damping_ratio
+        Rail beam [Pa], [m⁴], [kg/m], Rayleigh ratio [-].
+    pad_stiffness_n_m, pad_damping_ns_m
+        Rail pads at one fastening position [N/m], [N·s/m].
+    fastening_spacing_m
+        Fastening spacing [m].
+    slab_e_pa, slab_i_m4, slab_mass_kg_m, slab_damping_ratio
+        Track slab beam [Pa], [m⁴], [kg/m], Rayleigh ratio [-].
+    bed_stiffness_n_m2, bed_damping_ns_m2
+        Substructure bed under the slab off the bridge, per metre of track [N/m²], [N·s/m²].
+    mortar_stiffness_n_m2, mortar_damping_ns_m2
+        Mortar / elastomer layer between slab and deck on the bridge, per metre [N/m²], [N·s/m²].
+    source
+        Where the values come from.
+    """
+
+    rail_e_pa: float
+    rail_i_m4: float
+    rail_mass_kg_m: float
+    rail_damping_ratio: float
+    pad_stiffness_n_m: float
+    pad_damping_ns_m: float
+    fastening_spacing_m: float
+    slab_e_pa: float
+    slab_i_m4: float
+    slab_mass_kg_m: float
+    slab_damping_ratio: float
+    bed_stiffness_n_m2: float
+    bed_damping_ns_m2: float
+    mortar_stiffness_n_m2: float
+    mortar_damping_ns_m2: float
+    source: str = ""
+
+    @classmethod
+    def paper_v(cls) -> SlabTrack:
+        """The shipped values :data:`SLAB_PAPER_V`."""
+        return cls(**SLAB_PAPER_V)  # type: ignore[arg-type]
+
+    @property
+    def sleeper_spacing_m(self) -> float:
+        """The fastening spacing [m] (the name the solver uses for every track)."""
+        return self.fastening_spacing_m
+
+    @property
+    def rail_ei_nm2(self) -> float:
+        return self.rail_e_pa * self.rail_i_m4
+
+    @property
+    def slab_ei_nm2(self) -> float:
+        return self.slab_e_pa * self.slab_i_m4
+
+
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(4)
+
+
+def build_slab_system(
+    bridge: BeamModel,
+    bridge_damping_ratio: float,
+    track: SlabTrack,
+    length_before_m: float,
+    length_after_m: float,
+    reference_frequencies_hz: tuple[float, float] | None = None,
+    rail_elements_per_fastening: int = 2,
+) -> TrackBridgeSystem:
+    """Assemble the sparse M, C, K of a slab track on embankment – bridge – embankment
+    (thesis §2.3.2, Figure 2.1 (b); blocks T and B of eq. 2.10 with their constant coupling).
+
+    Parameters
+    ----------
+    bridge
+        The bridge beam; x = 0 at its start.
+    bridge_damping_ratio
+        Rayleigh damping ratio of the bridge at the reference frequencies [-].
+    track
+        Track parameters, e.g. :meth:`SlabTrack.paper_v`.
+    length_before_m, length_after_m
+        Track modelled before the bridge start and after its end [m], rounded up to whole
+        fastening spacings.
+    reference_frequencies_hz
+        Rayleigh reference frequencies [Hz]; default the first two of the bare bridge.
+    rail_elements_per_fastening
+        Rail elements per fastening spacing.
+
+    Returns
+    -------
+    TrackBridgeSystem
+        DOFs ordered rail, slab, bridge; ``kind = "slab"``.
+    """
+    if length_before_m < 0 or length_after_m < 0:
+        raise ValueError("track lengths must be >= 0")
+    if rail_elements_per_fastening < 1:
+        raise ValueError("rail_elements_per_fastening must be >= 1")
+    s = track.fastening_spacing_m
+    L = bridge.length_m
+    f1, f2 = reference_frequencies_hz or bridge_reference_frequencies(bridge)
+    a_b, b_b = rayleigh_coefficients(bridge_damping_ratio, f1, f2)
+    a_r, b_r = rayleigh_coefficients(track.rail_damping_ratio, f1, f2)
+    a_s, b_s = rayleigh_coefficients(track.slab_damping_ratio, f1, f2)
+
+    n_before = math.ceil(length_before_m / s - 1e-9)
+    n_end = math.ceil((L + length_after_m) / s - 1e-9)
+    x_f = s * np.arange(-n_before, n_end + 1, dtype=float)  # fastenings = slab nodes
+    n_f = x_f.size
+    nper = int(rail_elements_per_fastening)
+    n_rel = (n_f - 1) * nper
+    h = s / nper
+    x_rail = x_f[0] + h * np.arange(n_rel + 1)
+    n_rail = 2 * (n_rel + 1)
+    n_slab = 2 * n_f
+    i_s0 = n_rail
+    i_b0 = n_rail + n_slab
+    bidx = np.full(2 * bridge.n_nodes, -1, dtype=int)
+    bidx[bridge.free_dofs] = i_b0 + np.arange(bridge.n_dofs)
+    n = i_b0 + bridge.n_dofs
+
+    trip: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {"M": [], "C": [], "K": []}
+
+    def add(which: str, r, c, v) -> None:
+        trip[which].append(
+            (
+                np.asarray(r, dtype=int).ravel(),
+                np.asarray(c, dtype=int).ravel(),
+                np.asarray(v, dtype=float).ravel(),
+            )
+        )
+
+    def beam(i0: int, n_el: int, he: float, ei: float, m: float, alpha: float, beta: float):
+        ke, me = element_stiffness(ei, he), element_mass(m, he)
+        ed = i0 + np.stack([2 * np.arange(n_el) + k for k in range(4)], -1)
+        r4, c4 = np.repeat(ed, 4, axis=1), np.tile(ed, (1, 4))
+        add("K", r4, c4, np.tile(ke.ravel(), n_el))
+        add("M", r4, c4, np.tile(me.ravel(), n_el))
+        add("C", r4, c4, np.tile((alpha * me + beta * ke).ravel(), n_el))
+
+    beam(0, n_rel, h, track.rail_ei_nm2, track.rail_mass_kg_m, a_r, b_r)
+    beam(i_s0, n_f - 1, s, track.slab_ei_nm2, track.slab_mass_kg_m, a_s, b_s)
+
+    # Rail pads: rail w at the fastening – slab w at its node.
+    rw = 2 * nper * np.arange(n_f)
+    sw = i_s0 + 2 * np.arange(n_f)
+    for which, k in (("K", track.pad_stiffness_n_m), ("C", track.pad_damping_ns_m)):
+        add(
+            which,
+            np.r_[rw, sw, rw, sw],
+            np.r_[rw, sw, sw, rw],
+            np.r_[[k] * (2 * n_f), [-k] * (2 * n_f)],
+        )
+
+    # Bed / mortar: Gauss points along every slab element, pieces split at x = 0 and x = L.
+    xs, ws, es = [], [], []
+    for e in range(n_f - 1):
+        xa, xb = x_f[e], x_f[e + 1]
+        cuts = [xa] + [c for c in (0.0, L) if xa + 1e-9 < c < xb - 1e-9] + [xb]
+        for p, q in itertools.pairwise(cuts):
+            xs.append(0.5 * (p + q) + 0.5 * (q - p) * _GAUSS_X)
+            ws.append(0.5 * (q - p) * _GAUSS_W)
+            es.append(np.full(4, e))
+    xg, wg, eg = np.concatenate(xs), np.concatenate(ws), np.concatenate(es)
+    Ns = hermite(xg - x_f[eg], np.full(xg.size, s))  # (ng × 4)
+    sdofs = i_s0 + 2 * eg[:, None] + np.arange(4)
+    tol = 1e-9 * max(1.0, L)
+    on = (xg >= -tol) & (xg <= L + tol)
+    # d = [N_slab, -N_deck] at every Gauss point; K += k w d dᵀ
+    Nd = bridge.interpolation_matrix(np.clip(xg[on], 0.0, L)).tocoo()
+    dcol = bidx[Nd.col]
+    keep = dcol >= 0
+    g_on = np.nonzero(on)[0]
+    rows = np.concatenate([np.repeat(np.arange(xg.size), 4), g_on[Nd.row[keep]]])
+    cols = np.concatenate([sdofs.ravel(), dcol[keep]])
+    vals = np.concatenate([Ns.ravel(), -Nd.data[keep]])
+    D = sp.csr_matrix((vals, (rows, cols)), shape=(xg.size, n))
+    for which, k_bed, k_mortar in (
+        ("K", track.bed_stiffness_n_m2, track.mortar_stiffness_n_m2),
+        ("C", track.bed_damping_ns_m2, track.mortar_damping_ns_m2),
+    ):
+        wk = wg * np.where(on, k_mortar, k_bed)
+        DtWD = (D.T @ sp.diags(wk) @ D).tocoo()
+        add(which, DtWD.row, DtWD.col, DtWD.data)
+
+    Kb, Mb = bridge.K.tocoo(), bridge.M.tocoo()
+    add("K", i_b0 + Kb.row, i_b0 + Kb.col, Kb.data)
+    add("M", i_b0 + Mb.row, i_b0 + Mb.col, Mb.data)
+    add("C", i_b0 + Kb.row, i_b0 + Kb.col, b_b * Kb.data)
+    add("C", i_b0 + Mb.row, i_b0 + Mb.col, a_b * Mb.data)
+
+    mats = {}
+    for w, parts in trip.items():
+        r, c, v = (np.concatenate(z) for z in zip(*parts, strict=True))
+        mats[w] = sp.coo_matrix((v, (r, c)), shape=(n, n)).tocsc()
+    rail = RunningBeam(x_rail, np.full(n_rel, h), np.arange(n_rail))
+    return TrackBridgeSystem(
+        M=mats["M"],
+        C=mats["C"],
+        K=mats["K"],
+        rail=rail,
+        bridge=bridge,
+        bridge_dof_index=bidx,
+        kind="slab",
+        counts={
+            "rail": n_rail,
+            "slab": n_slab,
+            "bridge": bridge.n_dofs,
+            "fastenings": n_f,
+            "fastenings_on_bridge": int(np.count_nonzero((x_f >= -tol) & (x_f <= L + tol))),
+        },
+        info={
+            "track": asdict(track),
+            "bridge_rayleigh": (a_b, b_b),
+            "rail_rayleigh": (a_r, b_r),
+            "slab_rayleigh": (a_s, b_s),
+            "reference_frequencies_hz": (f1, f2),
+            "bridge_damping_ratio": bridge_damping_ratio,
+            "rail_start_m": float(x_rail[0]),
+            "rail_end_m": float(x_rail[-1]),
+            "fastening_x_m": x_f,
+        },
+    )
+
+
+def _embankment_system(track, length_m: float = 60.0) -> TrackBridgeSystem:
+    """A track on embankment only (a short stiff bridge far beyond the track's middle is
+    replaced by a 1 m dummy beyond the modelled length: the bridge is kept out of reach)."""
+    dummy = build_beam([1.0], [1e12], [1e3], [Support.fixed(), Support.fixed()])
+    if isinstance(track, BallastedTrack):
+        return build_ballasted_system(dummy, 0.0, track, length_m, 0.0, (1.0, 2.0))
+    return build_slab_system(dummy, 0.0, track, length_m, 0.0, (1.0, 2.0))
+
+
+def static_track_stiffness_n_m(track, x_from_end_m: float = 30.0) -> float:
+    """Static track stiffness ``K = Q / z_rail`` (thesis eq. 2.14) of the FE model on
+    embankment, for a load on the rail over a fastening / sleeper ``x_from_end_m`` from the
+    track end (both rails lumped: divide by 2 for one rail) [N/m]."""
+    S = _embankment_system(track, 2 * x_from_end_m)
+    x = np.array(
+        [S.rail.start_m + round(x_from_end_m / track.sleeper_spacing_m) * track.sleeper_spacing_m]
+    )
+    dofs, N0, _, _ = S.rail.shape(x)
+    f = np.zeros(S.n_dofs)
+    f[dofs[0]] = -N0[0]
+    w = spla.splu(S.K.tocsc()).solve(f)
+    return 1.0 / -(N0[0] @ w[dofs[0]])
+
+
+def loaded_track_frequency_hz(track, mass_kg: float, x_from_end_m: float = 30.0) -> float:
+    """Loaded fundamental track frequency [Hz] (thesis §2.3.1–2.3.2): the lowest natural
+    frequency of the embankment track model with a point mass on the rail over a fastening
+    (both rails lumped: give the mass on both rails, 2 × the mass per rail), undamped."""
+    S = _embankment_system(track, 2 * x_from_end_m)
+    x = S.rail.start_m + round(x_from_end_m / track.sleeper_spacing_m) * track.sleeper_spacing_m
+    j = int(np.argmin(np.abs(S.rail.x_m - x)))
+    M = S.M.tolil()
+    M[2 * j, 2 * j] += mass_kg
+    w2 = spla.eigsh(S.K.tocsc(), k=1, M=M.tocsc(), sigma=0.0, which="LM", return_eigenvectors=False)
+    return float(np.sqrt(w2[0]) / (2 * math.pi))
+
+
+def calibrate_bed_stiffness(
+    track: SlabTrack, target_n_m: float, *, mortar_too: bool = True
+) -> SlabTrack:
+    """The track with the bed stiffness (and with ``mortar_too`` the mortar layer's, set equal)
+    chosen so that :func:`static_track_stiffness_n_m` equals ``target_n_m`` (both rails).
+
+    Raises
+    ------
+    ValueError
+        If the target is not reachable (above the rigid-bed limit of the pads and rail).
+    """
+
+    def f(log_k: float) -> float:
+        k = math.exp(log_k)
+        t = replace(
+            track,
+            bed_stiffness_n_m2=k,
+            mortar_stiffness_n_m2=k if mortar_too else track.mortar_stiffness_n_m2,
+        )
+        return static_track_stiffness_n_m(t) / target_n_m - 1.0
+
+    lo, hi = math.log(1e6), math.log(1e12)
+    if f(hi) < 0 or f(lo) > 0:
+        raise ValueError("target track stiffness not reachable by the bed stiffness alone")
+    k = math.exp(brentq(f, lo, hi, xtol=1e-10))
+    return replace(
+        track,
+        bed_stiffness_n_m2=k,
+        mortar_stiffness_n_m2=k if mortar_too else track.mortar_stiffness_n_m2,
+    )
