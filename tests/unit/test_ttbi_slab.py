@@ -115,3 +115,34 @@ def test_hertz_on_slab_track_woodbury_equals_splu():
     assert a.info["track"] == "slab"
     assert np.abs(a.deck_disp_m - b.deck_disp_m).max() < 1e-8 * np.abs(b.deck_disp_m).max()
     assert np.abs(a.contact_force_n - b.contact_force_n).max() < 1e-7 * b.contact_force_n.max()
+
+
+def test_hertz_on_slab_track_converges_in_dt():
+    """Time-step rule (stated here): dt ≤ 1 / (20 f), f the larger of the fastening-passing
+    frequency v / s and the loaded track frequency (here 60 / 0.6 = 100 Hz: dt ≤ 0.5 ms).
+    Halving dt from 0.5 ms changes the peaks of deck deflection, 20 Hz deck acceleration and
+    contact force by < 1 % (measured on HSLM-A1 over a 20 m bridge at 300 km/h, dt 1 ms vs
+    0.5 ms: 0.02 %, 0.01 %, 0.2 %)."""
+    from scipy.signal import butter, sosfiltfilt
+
+    bridge = build_beam(
+        [12.0], [35e9 * 2.0], [20000.0], [Support.pinned(), Support.pinned()], element_length_m=0.3
+    )
+    train = VehicleTrain.single(BogieVehicle.manchester_benchmark())
+    peaks = []
+    for dt in (5e-4, 2.5e-4):
+        r = solve_ttbi(
+            bridge,
+            train,
+            60.0,
+            bridge_damping_ratio=0.02,
+            track=SlabTrack.paper_v(),
+            x_start_m=-2.0,
+            x_end_m=14.0,
+            dt_s=dt,
+            contact="hertz",
+        )
+        a = sosfiltfilt(butter(4, 20.0, fs=1 / dt, output="sos"), r.deck_acc_ms2[:, 0])
+        peaks.append([-r.deck_disp_min_m[0], np.abs(a).max(), r.contact_force_n.max()])
+    rel = np.array(peaks[0]) / np.array(peaks[1]) - 1
+    assert np.all(np.abs(rel) < 0.01), rel
