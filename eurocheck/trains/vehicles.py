@@ -784,7 +784,7 @@ def _hslm_a_data() -> dict:
     return yaml.safe_load(HSLM_A_VEHICLE_FILE.read_text(encoding="utf-8"))
 
 
-def hslm_a_vehicles(name: str, ruleset: Mapping | None = None) -> VehicleTrain:
+def hslm_a_vehicles(name: str, ruleset: Mapping) -> VehicleTrain:
     """An HSLM-A universal train as multibody vehicles (thesis §2.2, Figure 2.6; EN 1991-2
     Table 6.3 and Figure 6.12 for the geometry and the loads).
 
@@ -800,7 +800,7 @@ def hslm_a_vehicles(name: str, ruleset: Mapping | None = None) -> VehicleTrain:
     name
         ``"A1"`` .. ``"A10"`` or ``"HSLM-A1"``.
     ruleset
-        The rules in effect; default ``eurocheck.checks.load_ruleset()``.
+        The rules in effect (the table ``en1991-2.hslm-a`` gives N, D, d and P).
 
     Returns
     -------
@@ -809,10 +809,6 @@ def hslm_a_vehicles(name: str, ruleset: Mapping | None = None) -> VehicleTrain:
     """
     from eurocheck.trains.hslm import HSLM_A_RULE, hslm_a
 
-    if ruleset is None:
-        from eurocheck.checks import load_ruleset
-
-        ruleset = load_ruleset()
     mf = hslm_a(ruleset, [name])[0]
     rule = ruleset[HSLM_A_RULE]
     meta = mf.meta
