@@ -111,8 +111,11 @@ def modal_histories(g_tab, dg, v, dt, n_steps, phi, b0, b1, w2, c2):
     return s, F, q, qdd
 
 
-def _interp_rows(tab: np.ndarray, dg: float, s: np.ndarray) -> np.ndarray:
-    """Linear interpolation of table rows (grid step dg) at positions s, zero beyond."""
+def interp_rows(tab: np.ndarray, dg: float, s: np.ndarray) -> np.ndarray:
+    """Linear interpolation of table rows (grid step dg) at positions s, zero beyond.
+
+    Row i of ``tab`` is the value at position ``i dg``; used by the numpy path and by the
+    driver's time histories (static correction)."""
     u = s / dg
     i = np.floor(u).astype(np.int64)
     w = (u - i)[:, None]
@@ -157,8 +160,8 @@ def passages_numpy(g_tab, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, st
             rr = y[sl] @ Ar.T
             if T is not None:
                 tab_dg = dg if dgt is None else dgt
-                r += _interp_rows(T, tab_dg, s[sl])
-                rr += _interp_rows(static[3], tab_dg, s[sl])
+                r += interp_rows(T, tab_dg, s[sl])
+                rr += interp_rows(static[3], tab_dg, s[sl])
             _full_extrema(r, qhi, qlo)
             _full_extrema(qdd[sl] @ Aw.T, ahi, alo)
             rot = max(rot, float(np.abs(rr).max()))

@@ -79,7 +79,7 @@ from eurocheck.response import (
 from eurocheck.solvers import _kernels as kern
 from eurocheck.structure.beam import BeamModel, default_points
 from eurocheck.structure.influence import influence_lines
-from eurocheck.structure.modal import _make_modes, fe_mode_vectors
+from eurocheck.structure.modal import make_modes, fe_mode_vectors
 from eurocheck.trains.train import Train
 
 __all__ = [
@@ -513,7 +513,7 @@ def solve_moving_force(
                 g, dg, speeds[iv], dt, int(n_steps[iv]), phi, b0, b1, w2, c2
             )
             if static is not None:
-                disp = (q - F / w2) @ Aw[p] + kern._interp_rows(static[0][:, [p]], dg_use, s)[:, 0]
+                disp = (q - F / w2) @ Aw[p] + kern.interp_rows(static[0][:, [p]], dg_use, s)[:, 0]
             else:
                 disp = q @ Aw[p]
             histories.append(
@@ -531,7 +531,7 @@ def solve_moving_force(
     if np.array_equal(np.asarray(modes.x_m), pts):
         modes_out = modes
     else:
-        modes_out = _make_modes(beam, freqs.copy(), vec.copy(), pts, modes.cutoff_hz)
+        modes_out = make_modes(beam, freqs.copy(), vec.copy(), pts, modes.cutoff_hz)
         modes_out.cutoff_rule = modes.cutoff_rule
     n_steps_all = np.concatenate([m[6] for m in meta])
     info = {

@@ -22,6 +22,7 @@ __all__ = [
     "DENSE_LIMIT",
     "MIN_FUNDAMENTAL_HZ",
     "fe_mode_vectors",
+    "make_modes",
     "mechanism_problem",
     "modal_analysis",
 ]
@@ -154,17 +155,23 @@ def modal_analysis(
     freqs = np.sqrt(np.maximum(w2, 0.0)) / (2 * math.pi)
     full = beam.expand(v)
     pts = default_points(beam) if points_m is None else np.asarray(points_m, dtype=float)
-    return _make_modes(beam, freqs, full, pts, max_frequency_hz)
+    return make_modes(beam, freqs, full, pts, max_frequency_hz)
 
 
-def _make_modes(
+def make_modes(
     beam: BeamModel,
     freqs: np.ndarray,
     full: np.ndarray,
     pts: np.ndarray,
     cutoff: float | None,
 ) -> Modes:
-    """Modes sampled at ``pts`` from mass-normalised full vectors (sign fixed in place)."""
+    """Modes sampled at ``pts`` from mass-normalised full vectors (sign fixed in place).
+
+    Each mode is scaled to a unit peak over ``pts`` (``modal_masses_kg`` = 1 / peak²) and the
+    full vectors ``full`` are sign-flipped in place to match; they are attached for
+    :func:`fe_mode_vectors`. Used by :func:`modal_analysis` and by solvers that resample modes
+    at their own output points.
+    """
     shapes = np.asarray(beam.interpolation_matrix(pts) @ full)
     idx = np.argmax(np.abs(shapes), axis=0)
     peak = shapes[idx, np.arange(shapes.shape[1])]
