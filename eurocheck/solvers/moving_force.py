@@ -64,6 +64,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -79,7 +80,7 @@ from eurocheck.response import (
 from eurocheck.solvers import _kernels as kern
 from eurocheck.structure.beam import BeamModel, default_points
 from eurocheck.structure.influence import influence_lines
-from eurocheck.structure.modal import make_modes, fe_mode_vectors
+from eurocheck.structure.modal import fe_mode_vectors, make_modes
 from eurocheck.trains.train import Train
 
 __all__ = [
@@ -87,6 +88,7 @@ __all__ = [
     "FORCE_GRID_M",
     "STEPS_PER_PERIOD",
     "STEPS_PER_PERIOD_ELASTIC_ENDS",
+    "MFOptions",
     "solve_moving_force",
     "time_step_limit",
 ]
@@ -150,7 +152,8 @@ def _distribute(train: Train, length_m: float, step_m: float) -> tuple[np.ndarra
     return x - x[0], p
 
 
-def _check_inputs(beam, modes, trains, speeds, zeta, jobs, history_cases, model, backend):
+def _check_inputs(beam, modes, trains, speeds, zeta, opts: MFOptions):
+    """Refuse nonsense input; the frequencies and the damping ratio of every mode."""
     if not isinstance(beam, BeamModel):
         raise ValueError("beam must be a BeamModel (eurocheck.structure.build_beam)")
     if modes is None or len(np.atleast_1d(modes.frequencies_hz)) == 0:
@@ -172,14 +175,17 @@ def _check_inputs(beam, modes, trains, speeds, zeta, jobs, history_cases, model,
         raise ValueError(f"zeta: give one value or one per mode ({f.size}), got {z.size}")
     if np.any(~np.isfinite(z)) or np.any(z < 0) or np.any(z >= 1):
         raise ValueError(f"damping ratios must be in [0, 1) (0.01 = 1 %), got {z.tolist()}")
-    if int(jobs) < 1:
-        raise ValueError(f"jobs must be >= 1, got {jobs}")
-    if history_cases not in ("governing", "none"):
-        raise ValueError(f"history_cases must be 'governing' or 'none', got {history_cases!r}")
-    if backend not in ("auto", "numba", "numpy"):
-        raise ValueError(f"backend must be 'auto', 'numba' or 'numpy', got {backend!r}")
-    if backend == "numba" and not kern.HAVE_NUMBA:
+    if int(opts.jobs) < 1:
+        raise ValueError(f"jobs must be >= 1, got {opts.jobs}")
+    if opts.history_cases not in ("governing", "none"):
+        raise ValueError(f"history_cases must be 'governing' or 'none', got {opts.history_cases!r}")
+    if opts.backend not in ("auto", "numba", "numpy"):
+        raise ValueError(f"backend must be 'auto', 'numba' or 'numpy', got {opts.backend!r}")
+    if opts.backend == "numba" and not kern.HAVE_NUMBA:
         raise ValueError("backend 'numba' asked for but numba is not installed (extra 'fast')")
+    dl = opts.distribution_length_m
+    if opts.load_distribution and not (dl and dl > 0):
+        raise ValueError("load_distribution=True needs distribution_length_m > 0 [m]")
     return f, np.broadcast_to(z, f.shape).astype(float)
 
 
@@ -209,12 +215,86 @@ def time_step_limit(
     return dt, rule
 
 
-def _run_task(args):
-    """Worker entry point (module level so that it pickles)."""
-    (g, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, static, backend, dgt) = args
-    return kern.passages(
-        g, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, static, backend, dgt
-    )
+@dataclass(frozen=True)
+class MFOptions:
+    """The options of :func:`solve_moving_force` (its keyword arguments, documented there)."""
+
+    points_m: np.ndarray | None = None
+    dt_s: float | None = None
+    static_correction: bool = False
+    load_distribution: bool = False
+    model: str = "moving-force"
+    jobs: int = 1
+    history_cases: str = "governing"
+    progress: Callable[[int, int], None] | None = None
+    distribution_length_m: float | None = None
+    steps_per_period: float | None = None
+    axle_step_fraction: float = AXLE_STEP_FRACTION
+    free_vibration_periods: float = 2.0
+    backend: str = "auto"
+
+
+@dataclass(frozen=True)
+class ModalMatrices:
+    """The kept modes (mass-normalised) at the output points, with their modal coefficients.
+
+    Rows of the shape matrices are output points: ``deflection`` (w), ``moment`` (EI w'', the
+    mean of both limits), ``shear`` (EI w''' right limits, then left limits: location = row %
+    n_points) and ``rotation`` (w' at both ends).
+    """
+
+    vectors: np.ndarray  # full-DOF mode vectors (n_dofs × n_modes)
+    omega: np.ndarray  # circular frequencies [rad/s]
+    w2: np.ndarray  # ω²
+    c2: np.ndarray  # 2 ζ ω
+    deflection: np.ndarray
+    moment: np.ndarray
+    shear: np.ndarray
+    rotation: np.ndarray
+
+    @property
+    def mats(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(A_w, A_m, A_v, A_rot) as the kernels take them."""
+        return self.deflection, self.moment, self.shear, self.rotation
+
+
+@dataclass(frozen=True)
+class TimeStep:
+    """One time step for all speeds and its exact recurrence per mode."""
+
+    dt: float
+    rule: str  # how dt was chosen (``Response.info['time_step_rule']``)
+    phi: np.ndarray
+    b0: np.ndarray
+    b1: np.ndarray
+    t_free: float  # free vibration after the last axle leaves [s]
+
+
+@dataclass(frozen=True)
+class Crawl:
+    """Static (crawl) response of one train: envelope maxima and per-point extremes."""
+
+    disp: float  # max static deflection [m]
+    disp_at: float  # its location [m]
+    mmax: float  # max sagging moment [N·m] (kinks refined for point loads)
+    mmin: float  # min moment (<= 0) [N·m]
+    pt_disp: np.ndarray  # per point, on the crawl grid
+    pt_mmax: np.ndarray
+    pt_mmin: np.ndarray
+
+
+@dataclass(frozen=True)
+class TrainTables:
+    """One train's tables against the front-axle position, read by every speed's passage."""
+
+    train: Train
+    positions_m: np.ndarray  # axle (or sub-load) positions behind the front one [m]
+    loads_n: np.ndarray
+    modal_force: np.ndarray  # G (n_grid × n_modes) on the force grid
+    static: tuple[np.ndarray, ...] | None  # (T_w, T_m, T_v, T_rot) with static correction
+    static_grid_m: float  # grid step of ``static``
+    n_steps: np.ndarray  # time steps of each speed's passage
+    crawl: Crawl
 
 
 def solve_moving_force(
@@ -267,7 +347,7 @@ def solve_moving_force(
     model
         Name written in the envelope's ``model`` column.
     jobs
-        Worker processes; results are identical to ``jobs=1``.
+        Threads running the passages in this process; results are identical to ``jobs=1``.
     history_cases
         "governing": time histories at the governing point for the speed of max deck
         acceleration of each train; "none": no histories.
@@ -296,26 +376,62 @@ def solve_moving_force(
     ValueError
         For an empty mode set, non-positive speeds, bad damping and similar nonsense input.
     """
-    speeds = np.atleast_1d(np.asarray(speeds_ms, dtype=float))
-    freqs, zeta_m = _check_inputs(
-        beam, modes, trains, speeds, zeta, jobs, history_cases, model, backend
+    opts = MFOptions(
+        points_m=points_m,
+        dt_s=dt_s,
+        static_correction=static_correction,
+        load_distribution=load_distribution,
+        model=model,
+        jobs=jobs,
+        history_cases=history_cases,
+        progress=progress,
+        distribution_length_m=distribution_length_m,
+        steps_per_period=steps_per_period,
+        axle_step_fraction=axle_step_fraction,
+        free_vibration_periods=free_vibration_periods,
+        backend=backend,
     )
+    speeds = np.atleast_1d(np.asarray(speeds_ms, dtype=float))
+    freqs, zeta_m = _check_inputs(beam, modes, trains, speeds, zeta, opts)
+    backend = opts.backend
     if backend == "auto":
         backend = "numba" if kern.HAVE_NUMBA else "numpy"
-    if load_distribution and not (distribution_length_m and distribution_length_m > 0):
-        raise ValueError("load_distribution=True needs distribution_length_m > 0 [m]")
+    pts = _output_points(beam, opts.points_m)
+    mm = _modal_matrices(beam, modes, pts, freqs, zeta_m)
+    step = _time_step(beam, freqs, zeta_m, speeds, opts)
+    dg = min(FORCE_GRID_M, float(beam.element_lengths_m.min()) / 16)
+    tables = _train_tables(beam, pts, mm, trains, speeds, step, dg, opts)
+    results = _passages(tables, speeds, mm, step, dg, backend, opts)
+    histories = []
+    if opts.history_cases == "governing":
+        histories = _histories(tables, results, speeds, pts, mm, step, dg, opts.model)
+    info = _info(beam, modes, freqs, pts, speeds, tables, step, dg, backend, opts)
+    return Response(
+        model=opts.model,
+        envelopes=_envelope_rows(tables, results, speeds, pts, opts.model),
+        modes=_modes_at_points(beam, modes, mm, pts, freqs),
+        histories=histories,
+        damping={
+            "zeta": float(zeta_m[0]) if np.all(zeta_m == zeta_m[0]) else zeta_m.tolist(),
+            "zeta_per_mode": zeta_m.tolist(),
+        },
+        info=info,
+        point_envelopes=_point_envelopes(tables, results, pts),
+    )
+
+
+def _output_points(beam: BeamModel, points_m) -> np.ndarray:
     L = beam.length_m
     pts = default_points(beam) if points_m is None else np.asarray(points_m, dtype=float)
     if pts.ndim != 1 or pts.size == 0 or pts.min() < 0 or pts.max() > L + 1e-9:
         raise ValueError(f"points_m must lie on the bridge, 0..{L} m")
-    h_min = float(beam.element_lengths_m.min())
+    return pts
 
-    # Modal matrices at the points (mass-normalised modes).
+
+def _modal_matrices(beam, modes, pts, freqs, zeta_m) -> ModalMatrices:
+    """Shape matrices of deflection, moment, shear and end rotation at the points."""
     vec = fe_mode_vectors(beam, modes)
     omega = 2 * math.pi * freqs
-    w2 = omega**2
-    c2 = 2 * zeta_m * omega
-    Aw = np.asarray(beam.interpolation_matrix(pts) @ vec)
     curv = []
     third = []
     for side in ("right", "left"):
@@ -323,243 +439,317 @@ def solve_moving_force(
         ei = beam.ei_nm2[e][:, None]
         curv.append(ei * np.asarray(beam.interpolation_matrix(pts, 2, side) @ vec))
         third.append(ei * np.asarray(beam.interpolation_matrix(pts, 3, side) @ vec))
-    Am = 0.5 * (curv[0] + curv[1])
-    Av = np.vstack(third)  # right limits then left limits; location = index % n_points
-    Ar = vec[[1, 2 * beam.n_nodes - 1]]
-    mats = (Aw, Am, Av, Ar)
-
-    # Time step and recurrences (one dt for all speeds).
-    dt_max, dt_rule = time_step_limit(
-        beam, float(freqs.max()), float(speeds.max()), steps_per_period, axle_step_fraction
+    return ModalMatrices(
+        vectors=vec,
+        omega=omega,
+        w2=omega**2,
+        c2=2 * zeta_m * omega,
+        deflection=np.asarray(beam.interpolation_matrix(pts) @ vec),
+        moment=0.5 * (curv[0] + curv[1]),
+        shear=np.vstack(third),  # right limits then left limits
+        rotation=vec[[1, 2 * beam.n_nodes - 1]],
     )
-    if dt_s is None:
+
+
+def _time_step(beam, freqs, zeta_m, speeds, opts: MFOptions) -> TimeStep:
+    """The default (or the user's, if within the limit) step and its recurrences."""
+    dt_max, dt_rule = time_step_limit(
+        beam,
+        float(freqs.max()),
+        float(speeds.max()),
+        opts.steps_per_period,
+        opts.axle_step_fraction,
+    )
+    if opts.dt_s is None:
         dt = dt_max
+        rule = f"{dt_rule} = {dt:.4g} s, all speeds"
     else:
-        if not dt_s > 0:
-            raise ValueError(f"dt_s must be positive, got {dt_s}")
-        if dt_s > dt_max * (1 + 1e-9):
+        if not opts.dt_s > 0:
+            raise ValueError(f"dt_s must be positive, got {opts.dt_s}")
+        if opts.dt_s > dt_max * (1 + 1e-9):
             raise ValueError(
-                f"time step {dt_s:.4g} s under-resolves the {freqs.max():.4g} Hz highest mode kept "
-                f"(or the load at {speeds.max() * 3.6:.4g} km/h): the step must be <= "
+                f"time step {opts.dt_s:.4g} s under-resolves the {freqs.max():.4g} Hz highest "
+                f"mode kept (or the load at {speeds.max() * 3.6:.4g} km/h): the step must be <= "
                 f"{dt_max:.4g} s ({dt_rule})"
             )
-        dt = float(dt_s)
-    phi, b0, b1 = kern.recurrence(omega, zeta_m, dt)
-    t_free = free_vibration_periods / freqs.min()
+        dt = float(opts.dt_s)
+        rule = f"given: {dt:.3g} s"
+    phi, b0, b1 = kern.recurrence(2 * math.pi * freqs, zeta_m, dt)
+    t_free = opts.free_vibration_periods / freqs.min()
+    return TimeStep(dt=dt, rule=rule, phi=phi, b0=b0, b1=b1, t_free=t_free)
 
-    dg = min(FORCE_GRID_M, h_min / 16)
-    shape_cache: dict = {}
-    il_cache: dict = {}
-    il_static_cache: dict = {}
+
+def _train_tables(beam, pts, mm, trains, speeds, step, dg, opts) -> list[TrainTables]:
+    """Every train's modal-force, static-correction and crawl tables (evaluations of the unit
+    responses are shared between trains through caches per grid offset)."""
+    vec = mm.vectors
     n_p = pts.size
+    h_min = float(beam.element_lengths_m.min())
+    L = beam.length_m
+    caches: dict = {"modal": {}, "crawl": {}, "static": {}}
 
     def modal_unit(x):
         return -np.asarray(beam.interpolation_matrix(x) @ vec)
-
-    # Moment/deflection influence lines for the static crawl response, cached per offset.
-    def il_eval(x):
-        il = influence_lines(beam, x, pts)
-        return np.hstack([il.deflection, il.moment])
 
     def il_full(x):
         il = influence_lines(beam, x, pts)
         return np.hstack([-il.deflection, il.moment, il.shear, il.shear_left, il.rotation])
 
-    rows = []
-    tasks = []
-    meta = []
-    for it, train in enumerate(trains):
-        if load_distribution:
-            a, P = _distribute(train, float(distribution_length_m), h_min / 2)
+    out = []
+    for train in trains:
+        if opts.load_distribution:
+            a, P = _distribute(train, float(opts.distribution_length_m), h_min / 2)
         else:
             a, P = train.axle_positions_m, train.axle_loads_n
         s_end = L + float(a[-1])
         # Modal-force table on the fine grid; static-correction tables on a grid coarsened if
         # they would be too large (very long bridges with many points).
         n_g = math.floor(s_end / dg + 1e-9) + 2
-        g = _train_table(modal_unit, a, P, dg, L, n_g, shape_cache)
+        g = _train_table(modal_unit, a, P, dg, L, n_g, caches["modal"])
         dg_use = dg
-        if static_correction:
+        static = None
+        if opts.static_correction:
             while (s_end / dg_use) * (4 * n_p + 2) > _MAX_TABLE:
                 dg_use *= 2
-        n_t = math.floor(s_end / dg_use + 1e-9) + 2
-        # Static crawl (exact FE influence lines), on a grid coarse enough to bound memory.
-        # The crawl grid may be coarser than the force grid: the deflection influence line is
-        # smooth in the load position (grid error O((δ/L)²) ~ 1e-5 at δ = CRAWL_GRID_M), and the
-        # sagging moment's kinks are refined exactly in _crawl_extremes.
-        dgs = max(dg, CRAWL_GRID_M)
-        while (s_end / dgs) * 2 * n_p > _MAX_TABLE:
-            dgs *= 2
-        n_s = math.floor(s_end / dgs + 1e-9) + 2
-        st = _train_table(il_eval, a, P, dgs, L, n_s, il_cache.setdefault(dgs, {}))
-        crawl = _crawl_extremes(beam, pts, a, P, st[:, :n_p], st[:, n_p:], not load_distribution)
-        # per point on the crawl grid (the sagging kink refinement is for the global max only)
-        crawl["pt_disp"] = np.maximum(st[:, :n_p].max(axis=0), 0.0) + 0.0
-        crawl["pt_mmax"] = np.maximum(st[:, n_p:].max(axis=0), 0.0) + 0.0
-        crawl["pt_mmin"] = np.minimum(st[:, n_p:].min(axis=0), 0.0) + 0.0
-        static = None
-        if static_correction:
-            t_all = _train_table(
-                il_full, a, P, dg_use, L, n_t, il_static_cache.setdefault(dg_use, {})
-            )
+            n_t = math.floor(s_end / dg_use + 1e-9) + 2
+            cache = caches["static"].setdefault(dg_use, {})
+            t_all = _train_table(il_full, a, P, dg_use, L, n_t, cache)
             static = (
                 t_all[:, :n_p],
                 t_all[:, n_p : 2 * n_p],
                 t_all[:, 2 * n_p : 4 * n_p],
                 t_all[:, 4 * n_p :],
             )
-        n_steps = np.ceil((s_end / speeds + t_free) / dt).astype(np.int64)
-        meta.append((train, a, P, g, dg_use, static, n_steps, crawl))
+        out.append(
+            TrainTables(
+                train=train,
+                positions_m=a,
+                loads_n=P,
+                modal_force=g,
+                static=static,
+                static_grid_m=dg_use,
+                n_steps=np.ceil((s_end / speeds + step.t_free) / step.dt).astype(np.int64),
+                crawl=_crawl(beam, pts, a, P, dg, caches["crawl"], not opts.load_distribution),
+            )
+        )
+    return out
+
+
+def _crawl(beam, pts, a, P, dg, cache, point_loads: bool) -> Crawl:
+    """Static crawl of one train (exact FE influence lines) on a grid coarse enough to bound
+    memory.
+
+    The crawl grid may be coarser than the force grid: the deflection influence line is smooth
+    in the load position (grid error O((δ/L)²) ~ 1e-5 at δ = CRAWL_GRID_M), and the sagging
+    moment's kinks are refined exactly in :func:`_crawl_extremes`.
+    """
+    n_p = pts.size
+    L = beam.length_m
+    s_end = L + float(a[-1])
+
+    def il_eval(x):
+        il = influence_lines(beam, x, pts)
+        return np.hstack([il.deflection, il.moment])
+
+    dgs = max(dg, CRAWL_GRID_M)
+    while (s_end / dgs) * 2 * n_p > _MAX_TABLE:
+        dgs *= 2
+    n_s = math.floor(s_end / dgs + 1e-9) + 2
+    st = _train_table(il_eval, a, P, dgs, L, n_s, cache.setdefault(dgs, {}))
+    ext = _crawl_extremes(beam, pts, a, P, st[:, :n_p], st[:, n_p:], point_loads)
+    # per point on the crawl grid (the sagging kink refinement is for the global max only)
+    return Crawl(
+        **ext,
+        pt_disp=np.maximum(st[:, :n_p].max(axis=0), 0.0) + 0.0,
+        pt_mmax=np.maximum(st[:, n_p:].max(axis=0), 0.0) + 0.0,
+        pt_mmin=np.minimum(st[:, n_p:].min(axis=0), 0.0) + 0.0,
+    )
+
+
+def _run_task(args):
+    """Worker entry point (module level so that it pickles)."""
+    return kern.passages(*args)
+
+
+def _passages(tables, speeds, mm, step, dg, backend, opts) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Every train's envelope rows (n_speeds × N_OUT) and per-point extrema (n_speeds × N_PE ×
+    n_points), from the kernels."""
+    jobs = int(opts.jobs)
+    tasks = []
+    for it, tab in enumerate(tables):
         # jobs=1: chunks of >= 128 speeds (progress granularity without splitting the kernel's
         # batches); jobs>1: a few chunks per worker for load balance.
-        n_chunks = (
-            max(1, min(speeds.size, 4 * int(jobs))) if jobs > 1 else max(1, speeds.size // 128)
-        )
+        n_chunks = max(1, min(speeds.size, 4 * jobs)) if jobs > 1 else max(1, speeds.size // 128)
         for idx in np.array_split(np.arange(speeds.size), n_chunks):
             if idx.size:
-                tasks.append(
-                    (
-                        it,
-                        idx,
-                        (
-                            g,
-                            dg,
-                            speeds[idx],
-                            dt,
-                            n_steps[idx],
-                            phi,
-                            b0,
-                            b1,
-                            w2,
-                            c2,
-                            mats,
-                            static,
-                            backend,
-                            dg_use,
-                        ),
-                    )
+                args = (
+                    tab.modal_force,
+                    dg,
+                    speeds[idx],
+                    step.dt,
+                    tab.n_steps[idx],
+                    step.phi,
+                    step.b0,
+                    step.b1,
+                    mm.w2,
+                    mm.c2,
+                    mm.mats,
+                    tab.static,
+                    backend,
+                    tab.static_grid_m,
                 )
-
-    total = len(trains) * speeds.size
+                tasks.append((it, idx, args))
+    total = len(tables) * speeds.size
     done = 0
     results: dict[tuple[int, int], tuple] = {}
     if jobs > 1 and len(tasks) > 1:
-        with cf.ProcessPoolExecutor(max_workers=int(jobs)) as ex:
+        with cf.ProcessPoolExecutor(max_workers=jobs) as ex:
             futs = {ex.submit(_run_task, t[2]): (t[0], t[1]) for t in tasks}
             for fut in cf.as_completed(futs):
                 it, idx = futs[fut]
                 results[(it, int(idx[0]))] = (idx, fut.result())
                 done += idx.size
-                if progress is not None:
-                    progress(done, total)
+                if opts.progress is not None:
+                    opts.progress(done, total)
     else:
         for it, idx, args in tasks:
             results[(it, int(idx[0]))] = (idx, _run_task(args))
             done += idx.size
-            if progress is not None:
-                progress(done, total)
-
-    out_all = []
-    pe_all = []
-    for it in range(len(trains)):
+            if opts.progress is not None:
+                opts.progress(done, total)
+    n_p = mm.deflection.shape[0]
+    out = []
+    for it in range(len(tables)):
         block = np.empty((speeds.size, kern.N_OUT))
         pe_block = np.empty((speeds.size, kern.N_PE, n_p))
         for (jt, _), (idx, (res, pe)) in results.items():
             if jt == it:
                 block[idx] = res
                 pe_block[idx] = pe
-        out_all.append(block)
-        pe_all.append(pe_block)
-        train, a, P, g, dg_use, static, n_steps, crawl = meta[it]
-        for iv, v in enumerate(speeds):
-            r = block[iv]
-            disp = float(r[kern.OUT_DISP])
-            mmax = float(r[kern.OUT_MMAX])
-            rows.append(
-                {
-                    "model": model,
-                    "train": train.name,
-                    "speed_kmh": v * 3.6,
-                    "deck_acc_max_ms2": float(r[kern.OUT_ACC]),
-                    "deck_acc_location_m": float(pts[int(r[kern.OUT_ACC_I])]),
-                    "deck_disp_max_m": disp,
-                    "deck_disp_location_m": float(pts[int(r[kern.OUT_DISP_I])]),
-                    "deck_disp_static_max_m": crawl["disp"],
-                    "phi_dyn": disp / crawl["disp"] - 1.0 if crawl["disp"] > 0 else math.nan,
-                    "moment_max_nm": mmax,
-                    "moment_min_nm": -float(r[kern.OUT_MMIN]),
-                    "moment_static_max_nm": crawl["mmax"],
-                    "moment_static_min_nm": crawl["mmin"],
-                    "phi_dyn_moment": mmax / crawl["mmax"] - 1.0 if crawl["mmax"] > 0 else math.nan,
-                    "shear_max_n": float(r[kern.OUT_SHEAR]),
-                    "end_rotation_max_rad": float(r[kern.OUT_ROT]),
-                    **{c: math.nan for c in TTBI_COLUMNS},
-                    "moment_max_location_m": float(pts[int(r[kern.OUT_MMAX_I])]),
-                    "moment_min_location_m": float(pts[int(r[kern.OUT_MMIN_I])]),
-                    "shear_location_m": float(pts[int(r[kern.OUT_SHEAR_I]) % n_p]),
-                    "deck_disp_static_location_m": crawl["disp_at"],
-                }
-            )
+        out.append((block, pe_block))
+    return out
+
+
+def _envelope_rows(tables, results, speeds, pts, model) -> pd.DataFrame:
+    """The envelope: one row per (train, speed), train-major, columns ``ENVELOPE_COLUMNS`` then
+    the locations of the moment and shear extremes and of the static deflection."""
+    rows = [
+        _envelope_row(tab, block[iv], v, pts, model)
+        for tab, (block, _) in zip(tables, results, strict=True)
+        for iv, v in enumerate(speeds)
+    ]
     env = pd.DataFrame(rows)
-    env = env[list(ENVELOPE_COLUMNS) + [c for c in env.columns if c not in ENVELOPE_COLUMNS]]
+    return env[list(ENVELOPE_COLUMNS) + [c for c in env.columns if c not in ENVELOPE_COLUMNS]]
 
-    histories: list[TimeHistory] = []
-    if history_cases == "governing":
-        for it, block in enumerate(out_all):
-            train, a, P, g, dg_use, static, n_steps, crawl = meta[it]
-            iv = int(np.argmax(block[:, kern.OUT_ACC]))
-            p = int(block[iv, kern.OUT_ACC_I])
-            s, F, q, qdd = kern.modal_histories(
-                g, dg, speeds[iv], dt, int(n_steps[iv]), phi, b0, b1, w2, c2
-            )
-            if static is not None:
-                disp = (q - F / w2) @ Aw[p] + kern.interp_rows(static[0][:, [p]], dg_use, s)[:, 0]
-            else:
-                disp = q @ Aw[p]
-            histories.append(
-                TimeHistory(
-                    model=model,
-                    train=train.name,
-                    speed_kmh=float(speeds[iv] * 3.6),
-                    location_m=float(pts[p]),
-                    t_s=dt * np.arange(s.size),
-                    deck_acc_ms2=qdd @ Aw[p],
-                    deck_disp_m=disp,
-                )
-            )
 
+def _envelope_row(tab: TrainTables, r: np.ndarray, v: float, pts: np.ndarray, model: str) -> dict:
+    crawl = tab.crawl
+    disp = float(r[kern.OUT_DISP])
+    mmax = float(r[kern.OUT_MMAX])
+    return {
+        "model": model,
+        "train": tab.train.name,
+        "speed_kmh": v * 3.6,
+        "deck_acc_max_ms2": float(r[kern.OUT_ACC]),
+        "deck_acc_location_m": float(pts[int(r[kern.OUT_ACC_I])]),
+        "deck_disp_max_m": disp,
+        "deck_disp_location_m": float(pts[int(r[kern.OUT_DISP_I])]),
+        "deck_disp_static_max_m": crawl.disp,
+        "phi_dyn": disp / crawl.disp - 1.0 if crawl.disp > 0 else math.nan,
+        "moment_max_nm": mmax,
+        "moment_min_nm": -float(r[kern.OUT_MMIN]),
+        "moment_static_max_nm": crawl.mmax,
+        "moment_static_min_nm": crawl.mmin,
+        "phi_dyn_moment": mmax / crawl.mmax - 1.0 if crawl.mmax > 0 else math.nan,
+        "shear_max_n": float(r[kern.OUT_SHEAR]),
+        "end_rotation_max_rad": float(r[kern.OUT_ROT]),
+        **{c: math.nan for c in TTBI_COLUMNS},
+        "moment_max_location_m": float(pts[int(r[kern.OUT_MMAX_I])]),
+        "moment_min_location_m": float(pts[int(r[kern.OUT_MMIN_I])]),
+        "shear_location_m": float(pts[int(r[kern.OUT_SHEAR_I]) % pts.size]),
+        "deck_disp_static_location_m": crawl.disp_at,
+    }
+
+
+def _histories(tables, results, speeds, pts, mm, step, dg, model) -> list[TimeHistory]:
+    """Per train, the deck acceleration and deflection over time at the governing point, for
+    the speed of max deck acceleration."""
+    out = []
+    for tab, (block, _) in zip(tables, results, strict=True):
+        iv = int(np.argmax(block[:, kern.OUT_ACC]))
+        p = int(block[iv, kern.OUT_ACC_I])
+        s, F, q, qdd = kern.modal_histories(
+            tab.modal_force,
+            dg,
+            speeds[iv],
+            step.dt,
+            int(tab.n_steps[iv]),
+            step.phi,
+            step.b0,
+            step.b1,
+            mm.w2,
+            mm.c2,
+        )
+        aw = mm.deflection[p]
+        if tab.static is not None:
+            static = kern.interp_rows(tab.static[0][:, [p]], tab.static_grid_m, s)[:, 0]
+            disp = (q - F / mm.w2) @ aw + static
+        else:
+            disp = q @ aw
+        out.append(
+            TimeHistory(
+                model=model,
+                train=tab.train.name,
+                speed_kmh=float(speeds[iv] * 3.6),
+                location_m=float(pts[p]),
+                t_s=step.dt * np.arange(s.size),
+                deck_acc_ms2=qdd @ aw,
+                deck_disp_m=disp,
+            )
+        )
+    return out
+
+
+def _modes_at_points(beam, modes, mm, pts, freqs) -> Modes:
+    """``modes`` as given if sampled at the output points, else resampled there."""
     if np.array_equal(np.asarray(modes.x_m), pts):
-        modes_out = modes
-    else:
-        modes_out = make_modes(beam, freqs.copy(), vec.copy(), pts, modes.cutoff_hz)
-        modes_out.cutoff_rule = modes.cutoff_rule
-    n_steps_all = np.concatenate([m[6] for m in meta])
-    info = {
+        return modes
+    out = make_modes(beam, freqs.copy(), mm.vectors.copy(), pts, modes.cutoff_hz)
+    out.cutoff_rule = modes.cutoff_rule
+    return out
+
+
+def _info(beam, modes, freqs, pts, speeds, tables, step, dg, backend, opts) -> dict:
+    """``Response.info``: how the solution was obtained."""
+    n_steps = np.concatenate([t.n_steps for t in tables])
+    return {
         "frequency_limit": f"mode truncation at {modes.cutoff_hz:.1f} Hz",
-        "time_step_s": dt,
-        "time_step_rule": (
-            f"given: {dt:.3g} s" if dt_s is not None else f"{dt_rule} = {dt:.4g} s, all speeds"
-        ),
-        "time_steps_per_passage": [int(n_steps_all.min()), int(n_steps_all.max())],
-        "free_vibration_s": t_free,
+        "time_step_s": step.dt,
+        "time_step_rule": step.rule,
+        "time_steps_per_passage": [int(n_steps.min()), int(n_steps.max())],
+        "free_vibration_s": step.t_free,
         "element_length_m": float(beam.element_lengths_m.max()),
-        "n_points": int(n_p),
+        "n_points": int(pts.size),
         "n_modes": int(freqs.size),
-        "static_correction": bool(static_correction),
-        "load_distribution": bool(load_distribution),
-        "distribution_length_m": float(distribution_length_m) if load_distribution else None,
+        "static_correction": bool(opts.static_correction),
+        "load_distribution": bool(opts.load_distribution),
+        "distribution_length_m": (
+            float(opts.distribution_length_m) if opts.load_distribution else None
+        ),
         "speeds_kmh": (speeds * 3.6).tolist(),
         "backend": backend,
         "force_grid_m": dg,
-        "static_table_grid_m": max(m[4] for m in meta) if static_correction else None,
+        "static_table_grid_m": (
+            max(t.static_grid_m for t in tables) if opts.static_correction else None
+        ),
     }
-    damping = {
-        "zeta": float(zeta_m[0]) if np.all(zeta_m == zeta_m[0]) else zeta_m.tolist(),
-        "zeta_per_mode": zeta_m.tolist(),
-    }
-    pe = np.concatenate(pe_all)  # rows in the envelope's order: train-major, then speed
-    crawls = [m[7] for m in meta]
-    point_envelopes = PointEnvelopes(
+
+
+def _point_envelopes(tables, results, pts) -> PointEnvelopes:
+    """Per envelope row (train-major, then speed) and point, the extremes over time; per train
+    the static crawl extremes."""
+    pe = np.concatenate([p for _, p in results])
+    return PointEnvelopes(
         x_m=pts.copy(),
         deflection_max_m=pe[:, kern.PE_DISP_DOWN].copy(),
         deflection_min_m=-pe[:, kern.PE_DISP_UP] + 0.0,
@@ -567,19 +757,10 @@ def solve_moving_force(
         moment_max_nm=pe[:, kern.PE_MMAX].copy(),
         moment_min_nm=pe[:, kern.PE_MMIN].copy(),
         shear_absmax_n=pe[:, kern.PE_SHEAR].copy(),
-        static_trains=[t.name for t in trains],
-        static_deflection_max_m=np.array([c["pt_disp"] for c in crawls]),
-        static_moment_max_nm=np.array([c["pt_mmax"] for c in crawls]),
-        static_moment_min_nm=np.array([c["pt_mmin"] for c in crawls]),
-    )
-    return Response(
-        model=model,
-        envelopes=env,
-        modes=modes_out,
-        histories=histories,
-        damping=damping,
-        info=info,
-        point_envelopes=point_envelopes,
+        static_trains=[t.train.name for t in tables],
+        static_deflection_max_m=np.array([t.crawl.pt_disp for t in tables]),
+        static_moment_max_nm=np.array([t.crawl.pt_mmax for t in tables]),
+        static_moment_min_nm=np.array([t.crawl.pt_mmin for t in tables]),
     )
 
 
