@@ -3,7 +3,7 @@
 Run::
 
     /work/venv/bin/python benchmarks/mf_sweep.py [--repeat 5] [--backend auto|numba|numpy]
-                                                 [--no-scaling]
+                                                 [--jobs 1 2] [--no-scaling]
 
 Case 1: simply supported 20 m, EI = 1.6211e10 N·m², m = 10 t/m (n0 ≈ 5 Hz), ζ = 1 %, HSLM-A1..A10,
 100–420 km/h at 1 km/h (3210 passages), modes to the EN 1990 A2 cut-off (rule
@@ -11,10 +11,12 @@ en1990-a2.frequency-cutoff: max(f_min, n0_factor·n0, n_3)), deck points every 0
 Case 2: continuous 15 + 20 + 15 m, EI = 2e10 N·m², m = 12 t/m, ζ = 1.5 %, all pinned, HSLM-A,
 150–400 km/h at 5 km/h. Targets: case 1 <= 1.0 s, case 2 <= 0.7 s on one core, <= 500 MB.
 
-Wall time is the median of ``--repeat`` runs in this process (single process, jobs=1), after a
-first call that is reported separately (it includes loading the numba kernel from its cache, or
-compiling it on a fresh install). Peak memory: tracemalloc peak of one run (Python + numpy
-allocations) and the process's maximum resident set size.
+Wall time is the median of ``--repeat`` runs in this process, after a first call that is
+reported separately (it includes loading the numba kernel from its cache, or compiling it on a
+fresh install). ``--jobs`` lists the thread counts to time (``solve_moving_force(jobs=N)``, one
+process; default 1, the single-core targets; each after a warm-up call); the scaling table uses
+the first. Peak memory: tracemalloc peak of one run (jobs=1; Python + numpy allocations) and the
+process's maximum resident set size.
 """
 
 from __future__ import annotations
@@ -77,7 +79,7 @@ def make_case(which: int, rules):
     return beam, modes, hslm_a(rules), speeds, zeta
 
 
-def run(beam, modes, trains, speeds, zeta, backend, points=None, dt=None):
+def run(beam, modes, trains, speeds, zeta, backend, points=None, dt=None, jobs=1):
     return solve_moving_force(
         beam,
         modes,
@@ -88,6 +90,7 @@ def run(beam, modes, trains, speeds, zeta, backend, points=None, dt=None):
         backend=backend,
         history_cases="none",
         dt_s=dt,
+        jobs=jobs,
     )
 
 
@@ -115,6 +118,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--backend", default="auto", choices=("auto", "numba", "numpy"))
+    ap.add_argument("--jobs", type=int, nargs="+", default=[1], help="thread counts to time")
     ap.add_argument("--no-scaling", action="store_true")
     args = ap.parse_args(argv)
     backend = args.backend
@@ -128,24 +132,29 @@ def main(argv=None) -> int:
         beam, modes, trains, speeds, zeta = make_case(which, rules)
         n_pass = len(trains) * speeds.size
 
-        def fn(beam=beam, modes=modes, trains=trains, speeds=speeds, zeta=zeta):
-            return run(beam, modes, trains, speeds, zeta, backend)
+        def fn(beam=beam, modes=modes, trains=trains, speeds=speeds, zeta=zeta, jobs=1):
+            return run(beam, modes, trains, speeds, zeta, backend, jobs=jobs)
 
-        first, med, times = timeit(fn, args.repeat)
-        mem = peak_memory_mb(fn)
+        t0 = time.perf_counter()
         r = fn()
+        first = time.perf_counter() - t0
         print(
             f"\ncase {which}: {n_pass} passages, {modes.frequencies_hz.size} modes "
             f"({', '.join(f'{f:.2f}' for f in modes.frequencies_hz)} Hz; cut-off "
             f"{modes.cutoff_hz:.2f} Hz), {r.info['n_points']} points, dt = "
             f"{r.info['time_step_s'] * 1e3:.3f} ms, steps/passage {r.info['time_steps_per_passage']}"
         )
-        print(f"  first call (incl. kernel load/JIT): {first:.3f} s")
-        print(
-            f"  wall median of {len(times)}: {med:.3f} s  (runs: "
-            f"{', '.join(f'{t:.3f}' for t in times)})  target <= {targets[which]} s"
-        )
-        print(f"  tracemalloc peak: {mem:.1f} MB")
+        print(f"  first call (jobs=1, incl. kernel load/JIT): {first:.3f} s")
+        for jobs in args.jobs:
+            _, med, times = timeit(lambda fn=fn, jobs=jobs: fn(jobs=jobs), args.repeat)
+            same = fn(jobs=jobs).envelopes.equals(r.envelopes)
+            print(
+                f"  jobs={jobs}: wall median of {len(times)}: {med:.3f} s  (runs: "
+                f"{', '.join(f'{t:.3f}' for t in times)})  target <= {targets[which]} s"
+                f"{'' if jobs == 1 else ' (one core)'}; envelope identical to jobs=1: {same}"
+            )
+        mem = peak_memory_mb(fn)
+        print(f"  tracemalloc peak (jobs=1): {mem:.1f} MB")
         env = r.envelopes
         g = env.loc[env.deck_acc_max_ms2.idxmax()]
         print(
@@ -179,7 +188,7 @@ def main(argv=None) -> int:
         for name, tr, sp, md, p in rows:
 
             def fn(tr=tr, sp=sp, md=md, p=p):
-                return run(beam, md, tr, sp, zeta, backend, p, dt)
+                return run(beam, md, tr, sp, zeta, backend, p, dt, args.jobs[0])
 
             _, med, _ = timeit(fn, 3)
             base = base or med

@@ -25,7 +25,6 @@ from __future__ import annotations
 import os
 
 import numpy as np
-import scipy.signal as ss
 
 try:  # numba is the optional extra ``fast``; EUROCHECK_NO_NUMBA=1 forces the fallback
     if os.environ.get("EUROCHECK_NO_NUMBA", "") not in ("", "0"):
@@ -93,6 +92,9 @@ def transfer(phi: np.ndarray, b0: np.ndarray, b1: np.ndarray, cvec: np.ndarray, 
 
 def modal_histories(g_tab, dg, v, dt, n_steps, phi, b0, b1, w2, c2):
     """q, q'' (n_steps+1, m) and F for one passage (numpy/scipy: ``lfilter`` per mode)."""
+    import scipy.signal as ss  # here, not at the top: 1 s to import, and a numba run needs it
+    # only for the governing time histories
+
     n = np.arange(n_steps + 1)
     s = v * dt * n
     grid = dg * np.arange(g_tab.shape[0])
@@ -143,6 +145,12 @@ def passages_numpy(g_tab, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, st
     force grid (static correction: response = modal part of (q - F/ω²) + static table). Every
     point is evaluated at every step (in chunks of ``_CHUNK`` steps).
     """
+    raw = _raw_numpy(g_tab, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, static, dgt)
+    return _reduce(raw, mats[0].shape[0])
+
+
+def _raw_numpy(g_tab, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, static, dgt):
+    """The running extrema of every output row (layout of :func:`_reduce`), numpy path."""
     Aw, Am, Av, Ar = mats
     Q = np.vstack([Aw, Am, Av])
     T = None if static is None else np.hstack(static[:3])
@@ -166,7 +174,7 @@ def passages_numpy(g_tab, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, st
             _full_extrema(qdd[sl] @ Aw.T, ahi, alo)
             rot = max(rot, float(np.abs(rr).max()))
         raw[iv] = np.concatenate([qhi, qlo, ahi, alo, [rot]])
-    return _reduce(raw, n_p)
+    return raw
 
 
 #: Time steps per chunk of the numpy path's full point evaluation.
@@ -277,7 +285,7 @@ BATCH_SPREAD = 1.5
 
 if HAVE_NUMBA:
 
-    @numba.njit(cache=True)
+    @numba.njit(cache=True, nogil=True)
     def _window(
         cnt, nf, n_steps, Q, rows, n_pa, T, chi, clo,
         ybuf, abuf, ibuf, wbuf, ylo, yhi, alo_w, ahi_w, qhi, qlo, ahi, alo, up, dn,
@@ -374,7 +382,7 @@ if HAVE_NUMBA:
                     hs[p, b] = h
                     ls[p, b] = lo
 
-    @numba.njit(cache=True)
+    @numba.njit(cache=True, nogil=True)
     def _passages_numba(
         gT,
         dg,
@@ -543,48 +551,112 @@ if HAVE_NUMBA:
             raw[b, 2 * n_rows + 2 * n_pa] = rot[b]
 
 
-def passages(g_tab, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, static, backend, dgt=None):
-    """Envelope rows (n_speeds, N_OUT) and per-point extrema (n_speeds, N_PE, n_points) of one
-    train (see :func:`_reduce`).
+#: Speeds per batch of the numpy path (one passage at a time within a batch).
+NUMPY_BATCH = 16
 
-    ``static`` tables (if any) are on a grid of step ``dgt`` (default ``dg``).
 
-    ``backend`` "numba" runs the fused kernel on batches of ``BATCH`` speeds of similar
-    passage length, "numpy" :func:`passages_numpy`. Every speed's numbers are independent of
-    how the speeds are batched.
+class TrainPassages:
+    """One train's passages at many speeds, split into batches that run independently.
+
+    Build it, call :meth:`run` once for every batch index in ``range(len(self.batches))`` (in
+    any order, from any threads: each batch writes only its own rows, and the kernels release
+    the GIL), then take :meth:`result`. The batches depend only on the inputs, never on the
+    number of threads, so the numbers are the same however they are run.
+
+    ``backend`` "numba": the fused kernel on batches of up to ``BATCH`` speeds of similar
+    passage length (sorted by length, at most ``BATCH_SPREAD`` apart); "numpy":
+    :func:`passages_numpy` on consecutive groups of ``NUMPY_BATCH`` speeds. ``static`` tables
+    (if any) are on a grid of step ``dgt`` (default ``dg``).
     """
-    if backend == "numpy":
-        return passages_numpy(
-            g_tab, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, static, dgt
-        )
-    dgt = float(dg if dgt is None else dgt)
-    speeds = np.ascontiguousarray(speeds, dtype=float)
-    n_steps = np.ascontiguousarray(n_steps, dtype=np.int64)
-    n_p = mats[0].shape[0]
-    raw = np.empty((speeds.size, 2 * 4 * n_p + 2 * n_p + 1))
-    packed, copies = _pack(mats, static)
-    gT = np.ascontiguousarray(np.asarray(g_tab).T)
-    coefs = tuple(np.ascontiguousarray(a) for a in (phi, b0, b1, w2, c2))
+
+    def __init__(
+        self, g_tab, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, static, backend, dgt=None
+    ):
+        self.backend = backend
+        self.n_points = int(mats[0].shape[0])
+        self.speeds = np.ascontiguousarray(speeds, dtype=float)
+        self.n_steps = np.ascontiguousarray(n_steps, dtype=np.int64)
+        self.raw = np.empty((self.speeds.size, 2 * 4 * self.n_points + 2 * self.n_points + 1))
+        self._done = np.zeros(self.speeds.size, dtype=bool)
+        if backend == "numpy":
+            self._args = (g_tab, dg, dt, phi, b0, b1, w2, c2, mats, static, dgt)
+            self.batches = np.array_split(
+                np.arange(self.speeds.size), -(-self.speeds.size // NUMPY_BATCH)
+            )
+            self.copies = np.zeros((0, 2), dtype=np.int64)
+            return
+        dgt = float(dg if dgt is None else dgt)
+        packed, self.copies = _pack(mats, static)
+        gT = np.ascontiguousarray(np.asarray(g_tab).T)
+        coefs = tuple(np.ascontiguousarray(a) for a in (phi, b0, b1, w2, c2))
+        self._args = (gT, float(dg), float(dt), coefs, packed, dgt)
+        self.batches = _numba_batches(self.n_steps)
+
+    def cost(self, k: int) -> int:
+        """Relative work of batch ``k`` (steps of its longest passage × its speeds)."""
+        idx = self.batches[k]
+        return int(self.n_steps[idx].max()) * idx.size
+
+    def run(self, k: int) -> int:
+        """Run batch ``k`` (its rows of ``raw``); returns the number of its speeds."""
+        idx = self.batches[k]
+        if self.backend == "numpy":
+            g_tab, dg, dt, phi, b0, b1, w2, c2, mats, static, dgt = self._args
+            self.raw[idx] = _raw_numpy(
+                g_tab, dg, self.speeds[idx], dt, self.n_steps[idx], phi, b0, b1, w2, c2, mats,
+                static, dgt,
+            )  # fmt: skip
+        else:
+            gT, dg, dt, coefs, packed, dgt = self._args
+            res = np.empty((idx.size, self.raw.shape[1]))
+            _passages_numba(
+                gT, dg, self.speeds[idx], dt, self.n_steps[idx], *coefs, *packed, dgt, res
+            )
+            self.raw[idx] = res
+        self._done[idx] = True
+        return int(idx.size)
+
+    def result(self) -> tuple[np.ndarray, np.ndarray]:
+        """Envelope rows (n_speeds, N_OUT) and per-point extrema (n_speeds, N_PE, n_points)
+        (see :func:`_reduce`), once every batch has run."""
+        if not self._done.all():
+            raise RuntimeError("not every batch of the passages has run")
+        raw = self.raw
+        n_rows = 4 * self.n_points
+        for dst, src in self.copies:
+            raw[:, dst] = raw[:, src]
+            raw[:, n_rows + dst] = raw[:, n_rows + src]
+        return _reduce(raw, self.n_points)
+
+
+def _numba_batches(n_steps: np.ndarray) -> list[np.ndarray]:
+    """Speeds (indices) per numba batch: up to ``BATCH`` whose passages differ by at most
+    ``BATCH_SPREAD`` in length, in order of passage length."""
     order = np.argsort(n_steps, kind="stable")
+    batches = []
     lo = 0
-    while lo < speeds.size:
-        # a batch: up to BATCH speeds whose passages differ by <= BATCH_SPREAD in length
+    while lo < n_steps.size:
         hi = lo + 1
         while (
-            hi < speeds.size
+            hi < n_steps.size
             and hi - lo < BATCH
             and n_steps[order[hi]] <= BATCH_SPREAD * n_steps[order[lo]]
         ):
             hi += 1
-        idx = order[lo:hi]
+        batches.append(order[lo:hi])
         lo = hi
-        res = np.empty((idx.size, raw.shape[1]))
-        _passages_numba(
-            gT, float(dg), speeds[idx], float(dt), n_steps[idx], *coefs, *packed, dgt, res,
-        )  # fmt: skip
-        raw[idx] = res
-    n_rows = 4 * n_p
-    for dst, src in copies:
-        raw[:, dst] = raw[:, src]
-        raw[:, n_rows + dst] = raw[:, n_rows + src]
-    return _reduce(raw, n_p)
+    return batches
+
+
+def passages(g_tab, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, static, backend, dgt=None):
+    """Envelope rows (n_speeds, N_OUT) and per-point extrema (n_speeds, N_PE, n_points) of one
+    train (see :func:`_reduce`), the batches of :class:`TrainPassages` run in turn here.
+
+    Every speed's numbers are independent of how the speeds are batched.
+    """
+    tp = TrainPassages(
+        g_tab, dg, speeds, dt, n_steps, phi, b0, b1, w2, c2, mats, static, backend, dgt
+    )
+    for k in range(len(tp.batches)):
+        tp.run(k)
+    return tp.result()

@@ -566,68 +566,56 @@ def _crawl(beam, pts, a, P, dg, cache, point_loads: bool) -> Crawl:
     )
 
 
-def _run_task(args):
-    """Worker entry point (module level so that it pickles)."""
-    return kern.passages(*args)
-
-
 def _passages(tables, speeds, mm, step, dg, backend, opts) -> list[tuple[np.ndarray, np.ndarray]]:
     """Every train's envelope rows (n_speeds × N_OUT) and per-point extrema (n_speeds × N_PE ×
-    n_points), from the kernels."""
-    jobs = int(opts.jobs)
-    tasks = []
-    for it, tab in enumerate(tables):
-        # jobs=1: chunks of >= 128 speeds (progress granularity without splitting the kernel's
-        # batches); jobs>1: a few chunks per worker for load balance.
-        n_chunks = max(1, min(speeds.size, 4 * jobs)) if jobs > 1 else max(1, speeds.size // 128)
-        for idx in np.array_split(np.arange(speeds.size), n_chunks):
-            if idx.size:
-                args = (
-                    tab.modal_force,
-                    dg,
-                    speeds[idx],
-                    step.dt,
-                    tab.n_steps[idx],
-                    step.phi,
-                    step.b0,
-                    step.b1,
-                    mm.w2,
-                    mm.c2,
-                    mm.mats,
-                    tab.static,
-                    backend,
-                    tab.static_grid_m,
-                )
-                tasks.append((it, idx, args))
+    n_points), from the kernels.
+
+    The batches of all trains run on ``opts.jobs`` threads of this process (the kernels release
+    the GIL; numpy's BLAS does too), longest first for load balance; every batch writes its own
+    rows and the batches do not depend on ``jobs``, so the numbers are those of ``jobs=1``.
+    """
+    runs = [
+        kern.TrainPassages(
+            tab.modal_force,
+            dg,
+            speeds,
+            step.dt,
+            tab.n_steps,
+            step.phi,
+            step.b0,
+            step.b1,
+            mm.w2,
+            mm.c2,
+            mm.mats,
+            tab.static,
+            backend,
+            tab.static_grid_m,
+        )
+        for tab in tables
+    ]
+    work = [(tp, k) for tp in runs for k in range(len(tp.batches))]
     total = len(tables) * speeds.size
     done = 0
-    results: dict[tuple[int, int], tuple] = {}
-    if jobs > 1 and len(tasks) > 1:
-        with cf.ProcessPoolExecutor(max_workers=jobs) as ex:
-            futs = {ex.submit(_run_task, t[2]): (t[0], t[1]) for t in tasks}
-            for fut in cf.as_completed(futs):
-                it, idx = futs[fut]
-                results[(it, int(idx[0]))] = (idx, fut.result())
-                done += idx.size
-                if opts.progress is not None:
-                    opts.progress(done, total)
+    jobs = min(int(opts.jobs), len(work))
+    if jobs > 1:
+        work.sort(key=lambda w: -w[0].cost(w[1]))
+        with cf.ThreadPoolExecutor(max_workers=jobs) as ex:
+            futs = [ex.submit(tp.run, k) for tp, k in work]
+            try:
+                for fut in cf.as_completed(futs):
+                    done += fut.result()
+                    if opts.progress is not None:
+                        opts.progress(done, total)
+            except BaseException:
+                for fut in futs:
+                    fut.cancel()
+                raise
     else:
-        for it, idx, args in tasks:
-            results[(it, int(idx[0]))] = (idx, _run_task(args))
-            done += idx.size
+        for tp, k in work:
+            done += tp.run(k)
             if opts.progress is not None:
                 opts.progress(done, total)
-    n_p = mm.deflection.shape[0]
-    out = []
-    for it in range(len(tables)):
-        block = np.empty((speeds.size, kern.N_OUT))
-        pe_block = np.empty((speeds.size, kern.N_PE, n_p))
-        for (jt, _), (idx, (res, pe)) in results.items():
-            if jt == it:
-                block[idx] = res
-                pe_block[idx] = pe
-        out.append((block, pe_block))
-    return out
+    return [tp.result() for tp in runs]
 
 
 def _envelope_rows(tables, results, speeds, pts, model) -> pd.DataFrame:
