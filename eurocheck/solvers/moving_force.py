@@ -57,6 +57,17 @@ with interval bounds over windows of steps that skip most point evaluations; the
 maxima over the points are read from these. Nothing of size points × steps is ever stored.
 Without numba the same algorithm runs per passage in numpy/scipy (``scipy.signal.lfilter`` for
 the recurrence; every point evaluated, in chunks of steps).
+
+Parallel runs (``jobs`` > 1): the batches of speeds of every train (fixed by the inputs alone,
+:class:`eurocheck.solvers._kernels.TrainPassages`) run on ``jobs`` threads of this process,
+longest first; the numba kernels release the GIL, and each batch writes only its own rows, so
+the numbers are those of ``jobs=1`` bit for bit, with no process start-up or data copying.
+
+Structure of :func:`solve_moving_force`: check the input (:class:`MFOptions` holds the keyword
+options), then :func:`_modal_matrices` (:class:`ModalMatrices`), :func:`_time_step`
+(:class:`TimeStep`), :func:`_train_tables` (one :class:`TrainTables` per train, with its
+:class:`Crawl`), :func:`_passages` (the kernels), and from their results
+:func:`_envelope_rows`, :func:`_histories`, :func:`_info` and :func:`_point_envelopes`.
 """
 
 from __future__ import annotations
@@ -483,17 +494,12 @@ def _train_tables(beam, pts, mm, trains, speeds, step, dg, opts) -> list[TrainTa
     """Every train's modal-force, static-correction and crawl tables (evaluations of the unit
     responses are shared between trains through caches per grid offset)."""
     vec = mm.vectors
-    n_p = pts.size
     h_min = float(beam.element_lengths_m.min())
     L = beam.length_m
     caches: dict = {"modal": {}, "crawl": {}, "static": {}}
 
     def modal_unit(x):
         return -np.asarray(beam.interpolation_matrix(x) @ vec)
-
-    def il_full(x):
-        il = influence_lines(beam, x, pts)
-        return np.hstack([-il.deflection, il.moment, il.shear, il.shear_left, il.rotation])
 
     out = []
     for train in trains:
@@ -502,24 +508,12 @@ def _train_tables(beam, pts, mm, trains, speeds, step, dg, opts) -> list[TrainTa
         else:
             a, P = train.axle_positions_m, train.axle_loads_n
         s_end = L + float(a[-1])
-        # Modal-force table on the fine grid; static-correction tables on a grid coarsened if
-        # they would be too large (very long bridges with many points).
+        # Modal-force table on the fine grid
         n_g = math.floor(s_end / dg + 1e-9) + 2
         g = _train_table(modal_unit, a, P, dg, L, n_g, caches["modal"])
-        dg_use = dg
-        static = None
+        static, dg_use = None, dg
         if opts.static_correction:
-            while (s_end / dg_use) * (4 * n_p + 2) > _MAX_TABLE:
-                dg_use *= 2
-            n_t = math.floor(s_end / dg_use + 1e-9) + 2
-            cache = caches["static"].setdefault(dg_use, {})
-            t_all = _train_table(il_full, a, P, dg_use, L, n_t, cache)
-            static = (
-                t_all[:, :n_p],
-                t_all[:, n_p : 2 * n_p],
-                t_all[:, 2 * n_p : 4 * n_p],
-                t_all[:, 4 * n_p :],
-            )
+            static, dg_use = _static_tables(beam, pts, a, P, dg, caches["static"])
         out.append(
             TrainTables(
                 train=train,
@@ -533,6 +527,32 @@ def _train_tables(beam, pts, mm, trains, speeds, step, dg, opts) -> list[TrainTa
             )
         )
     return out
+
+
+def _static_tables(beam, pts, a, P, dg, cache) -> tuple[tuple[np.ndarray, ...], float]:
+    """Static-correction tables (T_w, T_m, T_v, T_rot) of one train (exact FE influence lines)
+    and their grid step: the force grid's, doubled while the tables would be too large (very
+    long bridges with many points)."""
+    n_p = pts.size
+    L = beam.length_m
+    s_end = L + float(a[-1])
+
+    def il_full(x):
+        il = influence_lines(beam, x, pts)
+        return np.hstack([-il.deflection, il.moment, il.shear, il.shear_left, il.rotation])
+
+    dg_use = dg
+    while (s_end / dg_use) * (4 * n_p + 2) > _MAX_TABLE:
+        dg_use *= 2
+    n_t = math.floor(s_end / dg_use + 1e-9) + 2
+    t_all = _train_table(il_full, a, P, dg_use, L, n_t, cache.setdefault(dg_use, {}))
+    static = (
+        t_all[:, :n_p],
+        t_all[:, n_p : 2 * n_p],
+        t_all[:, 2 * n_p : 4 * n_p],
+        t_all[:, 4 * n_p :],
+    )
+    return static, dg_use
 
 
 def _crawl(beam, pts, a, P, dg, cache, point_loads: bool) -> Crawl:

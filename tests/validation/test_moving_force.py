@@ -14,6 +14,9 @@ References
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -250,19 +253,60 @@ def test_numba_and_numpy_agree(beam, static_correction):
     _assert_pe_close(a, b)
 
 
-def test_jobs_identical(beam):
-    """jobs=2 (process pool) gives the same numbers as jobs=1, bit for bit."""
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("static_correction", [False, True])
+def test_jobs_identical(beam, backend, static_correction):
+    """jobs=2 (threads over the kernel's batches) gives the same numbers as jobs=1, bit for bit:
+    envelopes, per-point extrema and histories; progress reaches the total either way."""
     rules = load_ruleset()
     trains = hslm_a(rules, ["A1", "A7"])
     modes = modal_analysis(beam, max_frequency_hz=30.0)
-    v = np.linspace(60, 110, 7)
-    one = solve_moving_force(beam, modes, trains, v, 0.01, history_cases="none")
-    two = solve_moving_force(beam, modes, trains, v, 0.01, history_cases="none", jobs=2)
+    # more speeds than one kernel batch takes, so that every train has several
+    v = np.linspace(60, 110, _kernels.BATCH + 6 if backend == "numba" else 18)
+    calls: dict[int, list] = {1: [], 2: []}
+    one, two = (
+        solve_moving_force(
+            beam,
+            modes,
+            trains,
+            v,
+            0.01,
+            static_correction=static_correction,
+            backend=backend,
+            jobs=jobs,
+            progress=lambda done, total, jobs=jobs: calls[jobs].append((done, total)),
+        )
+        for jobs in (1, 2)
+    )
     assert one.envelopes.equals(two.envelopes)
     for name in (*PE_FIELDS, "static_deflection_max_m", "static_moment_max_nm"):
         np.testing.assert_array_equal(
             getattr(one.point_envelopes, name), getattr(two.point_envelopes, name)
         )
+    assert len(one.histories) == len(two.histories) == 2
+    for h1, h2 in zip(one.histories, two.histories, strict=True):
+        for name in ("t_s", "deck_acc_ms2", "deck_disp_m"):
+            np.testing.assert_array_equal(getattr(h1, name), getattr(h2, name))
+    for c in calls.values():
+        assert len(c) >= 4 and c[-1] == (2 * v.size, 2 * v.size)
+        done = [d for d, _ in c]
+        assert done == sorted(set(done))
+
+
+@pytest.mark.skipif(not _kernels.HAVE_NUMBA, reason="numba not installed")
+def test_numba_import_leaves_out_scipy_signal():
+    """scipy.signal (1 s to import) is for the numpy path and the histories only."""
+    code = (
+        "import sys, eurocheck.solvers.moving_force as mf\n"
+        "assert mf.kern.HAVE_NUMBA\n"
+        "print('scipy.signal' in sys.modules)\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "EUROCHECK_NO_NUMBA"}
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, env=env
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "False"
 
 
 def test_load_distribution(beam):
