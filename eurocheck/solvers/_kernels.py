@@ -18,6 +18,12 @@ exceeds its running extremum, so the result is exactly the per-point extremum ov
 The numpy path evaluates every point at every step.
 
 Output layout per passage (``N_OUT`` columns): see ``OUT_*`` indices.
+
+Running: :class:`TrainPassages` splits one train's speeds into batches fixed by the inputs
+alone; the batches may run on threads in any order (the numba kernels are ``nogil``, each batch
+writes only its own rows), so a parallel run gives the serial run's numbers bit for bit.
+``scipy.signal`` is imported only by :func:`modal_histories` (the numpy path and the time
+histories), so a numba sweep without histories never loads it.
 """
 
 from __future__ import annotations
