@@ -99,7 +99,6 @@ __all__ = [
     "FORCE_GRID_M",
     "STEPS_PER_PERIOD",
     "STEPS_PER_PERIOD_ELASTIC_ENDS",
-    "MFOptions",
     "solve_moving_force",
     "time_step_limit",
 ]
@@ -228,7 +227,8 @@ def time_step_limit(
 
 @dataclass(frozen=True)
 class MFOptions:
-    """The options of :func:`solve_moving_force` (its keyword arguments, documented there)."""
+    """The keyword options of :func:`solve_moving_force` (documented there), grouped for the
+    driver's steps; callers pass the keywords."""
 
     points_m: np.ndarray | None = None
     dt_s: float | None = None
