@@ -58,10 +58,11 @@ maxima over the points are read from these. Nothing of size points × steps is e
 Without numba the same algorithm runs per passage in numpy/scipy (``scipy.signal.lfilter`` for
 the recurrence; every point evaluated, in chunks of steps).
 
-Parallel runs (``jobs`` > 1): the batches of speeds of every train (fixed by the inputs alone,
-:class:`eurocheck.solvers._kernels.TrainPassages`) run on ``jobs`` threads of this process,
-longest first; the numba kernels release the GIL, and each batch writes only its own rows, so
-the numbers are those of ``jobs=1`` bit for bit, with no process start-up or data copying.
+Parallel runs (``jobs`` > 1, numba): the batches of speeds of every train (fixed by the inputs
+alone, :class:`eurocheck.solvers._kernels.TrainPassages`) run on ``jobs`` threads of this
+process, longest first; the numba kernels release the GIL, and each batch writes only its own
+rows, so the numbers are those of ``jobs=1`` bit for bit, with no process start-up or data
+copying. The numpy fallback stays serial (threads slowed it down, :func:`_passages`).
 
 Structure of :func:`solve_moving_force`: check the input (:class:`MFOptions` holds the keyword
 options), then :func:`_modal_matrices` (:class:`ModalMatrices`), :func:`_time_step`
@@ -358,7 +359,8 @@ def solve_moving_force(
     model
         Name written in the envelope's ``model`` column.
     jobs
-        Threads running the passages in this process; results are identical to ``jobs=1``.
+        Threads running the passages in this process (numba backend; the numpy fallback runs
+        serially); results are identical to ``jobs=1``.
     history_cases
         "governing": time histories at the governing point for the speed of max deck
         acceleration of each train; "none": no histories.
@@ -590,9 +592,13 @@ def _passages(tables, speeds, mm, step, dg, backend, opts) -> list[tuple[np.ndar
     """Every train's envelope rows (n_speeds × N_OUT) and per-point extrema (n_speeds × N_PE ×
     n_points), from the kernels.
 
-    The batches of all trains run on ``opts.jobs`` threads of this process (the kernels release
-    the GIL; numpy's BLAS does too), longest first for load balance; every batch writes its own
-    rows and the batches do not depend on ``jobs``, so the numbers are those of ``jobs=1``.
+    With numba, the batches of all trains run on ``opts.jobs`` threads of this process (the
+    kernels release the GIL), longest first for load balance; every batch writes its own rows
+    and the batches do not depend on ``jobs``, so the numbers are those of ``jobs=1``. The numpy
+    fallback runs its batches in turn: on threads it was slower (2 cores, every 4th speed of case
+    1 of ``benchmarks/mf_sweep.py``, runs interleaved: 23.4 s with 2 threads against 21.6 s, and
+    6.0 s against 4.6 s with ``OPENBLAS_NUM_THREADS=1``): BLAS runs threads of its own and the
+    rest of the path holds the GIL.
     """
     runs = [
         kern.TrainPassages(
@@ -616,7 +622,7 @@ def _passages(tables, speeds, mm, step, dg, backend, opts) -> list[tuple[np.ndar
     work = [(tp, k) for tp in runs for k in range(len(tp.batches))]
     total = len(tables) * speeds.size
     done = 0
-    jobs = min(int(opts.jobs), len(work))
+    jobs = min(int(opts.jobs), len(work)) if backend == "numba" else 1
     if jobs > 1:
         work.sort(key=lambda w: -w[0].cost(w[1]))
         with cf.ThreadPoolExecutor(max_workers=jobs) as ex:

@@ -256,8 +256,9 @@ def test_numba_and_numpy_agree(beam, static_correction):
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("static_correction", [False, True])
 def test_jobs_identical(beam, backend, static_correction):
-    """jobs=2 (threads over the kernel's batches) gives the same numbers as jobs=1, bit for bit:
-    envelopes, per-point extrema and histories; progress reaches the total either way."""
+    """jobs=2 (threads over the numba kernel's batches; numpy runs serially) gives the same numbers
+    as jobs=1, bit for bit: envelopes, per-point extrema and histories; progress reaches the
+    total either way."""
     rules = load_ruleset()
     trains = hslm_a(rules, ["A1", "A7"])
     modes = modal_analysis(beam, max_frequency_hz=30.0)
