@@ -59,7 +59,12 @@ def main() -> None:
     "run", help=f"Analyse CASE (a bridge.yaml) and write the report and results.\n\n{EXAMPLE}"
 )
 @click.argument("case", type=click.Path(path_type=Path))
-@output_options("CASE-results/", "worker processes", "no progress bar or summary")
+@output_options(
+    "CASE-results/",
+    "threads the speeds are shared among (results identical for any number)",
+    "no progress bar or summary",
+    all_cores=True,
+)
 @click.option(
     "--format",
     "formats",

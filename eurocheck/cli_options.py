@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -9,8 +10,21 @@ from typing import Any
 import click
 
 
-def output_options(default_out: str, jobs_help: str, quiet_help: str) -> Callable[[Any], Any]:
-    """``--out DIR``, ``--jobs/-j N`` and ``--quiet/-q``, with the command's own help texts."""
+def available_cores() -> int:
+    """The cores this process may run on (its CPU affinity where the system tells it)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def output_options(
+    default_out: str, jobs_help: str, quiet_help: str, all_cores: bool = False
+) -> Callable[[Any], Any]:
+    """``--out DIR``, ``--jobs/-j N`` and ``--quiet/-q``, with the command's own help texts.
+
+    With ``all_cores`` the default of ``--jobs`` is every core available, else 1.
+    """
 
     def decorate(fn: Any) -> Any:
         fn = click.option("--quiet", "-q", is_flag=True, help=quiet_help)(fn)
@@ -18,8 +32,8 @@ def output_options(default_out: str, jobs_help: str, quiet_help: str) -> Callabl
             "--jobs",
             "-j",
             type=click.IntRange(1, 1024),
-            default=1,
-            show_default=True,
+            default=available_cores if all_cores else 1,
+            show_default="all cores" if all_cores else True,
             help=jobs_help,
         )(fn)
         fn = click.option(
