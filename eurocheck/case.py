@@ -25,6 +25,7 @@ from pydantic import (
 )
 
 from eurocheck import schema_errors
+from eurocheck.case_checks import TTBI_TRACK_PARAMETERS
 from eurocheck.units import UnitError, parse_quantity
 from eurocheck.yamlsource import (  # re-exported: the case file's errors and limits
     MAX_FILE_BYTES,
@@ -301,7 +302,7 @@ class FigureA23(Strict):
         return self
 
 
-Model = Literal["moving-force", "moving-force+additional-damping"]
+Model = Literal["moving-force", "moving-force+additional-damping", "ttbi"]
 
 
 class Analysis(Strict):
@@ -337,22 +338,89 @@ class Analysis(Strict):
         description="EN 1990 Figure A2.3 values for the comfort deflection check (not shipped)",
     )
 
-    @field_validator("models", mode="before")
-    @classmethod
-    def _ttbi_not_yet(cls, value: Any) -> Any:
-        if isinstance(value, list) and "ttbi" in value:
-            raise ValueError(
-                "'ttbi' (train-track-bridge interaction) is not available in this version of eurocheck; "
-                "use moving-force or moving-force+additional-damping"
-            )
-        return value
-
     @field_validator("models")
     @classmethod
     def _unique(cls, value: list[str]) -> list[str]:
         if len(set(value)) != len(value):
             raise ValueError("models lists a model twice")
         return value
+
+
+# --------------------------------------------------------------------------- TTBI
+
+
+
+class TTBITrack(Strict):
+    """The track modelled under the train in a TTBI run (rails, fastenings, sleepers/slab)."""
+
+    type: Literal["ballasted", "ballastless", "none"] | None = Field(
+        None,
+        description="ballasted (Zhai et al. 2004 track), ballastless (slab track) or none (the "
+        "wheels run on the deck beam); default: bridge.track",
+    )
+    approach_length: Q("m", "length", "30 m", ge=0) = Field(
+        30.0, description="track before the bridge where the first wheelset starts (default 30 m)"
+    )
+    parameters: Literal["zhai-2004", "paper-v"] | None = Field(
+        None,
+        description="parameter set: zhai-2004 (ballasted) or paper-v (ballastless); default by type",
+    )
+
+    @model_validator(mode="after")
+    def _parameters_fit_type(self) -> TTBITrack:
+        if self.parameters is not None and self.type is not None:
+            belongs = TTBI_TRACK_PARAMETERS[self.parameters]
+            if self.type == "none":
+                raise ValueError("parameters are given for type 'none' (no track is modelled)")
+            if belongs != self.type:
+                raise ValueError(
+                    f"parameters {self.parameters!r} are of a {belongs} track, not {self.type}"
+                )
+        return self
+
+
+class Irregularity(Strict):
+    """A vertical rail-irregularity profile read from a CSV file (x, elevation)."""
+
+    profile: str = Field(
+        ...,
+        min_length=1,
+        description="CSV file (relative to the case file): two columns x, elevation (upward "
+        "positive), x ascending from the bridge start; units in the header, e.g. "
+        "'x [m], elevation [mm]', or as x_unit / unit",
+    )
+    x_unit: str | None = Field(None, description="unit of x when the header has none, e.g. m")
+    unit: str | None = Field(
+        None, description="unit of the elevation when the header has none, e.g. mm"
+    )
+
+
+class TTBIOptions(Strict):
+    """Train–track–bridge interaction (``analysis.models: [ttbi]``): vehicles, contact, track."""
+
+    vehicle_model: Literal["full", "wheel"] = Field(
+        "full",
+        description="full: car bodies, bogies and wheelsets (bounce and pitch); wheel: wheelset "
+        "masses on the rail, the rest of the train as constant forces",
+    )
+    contact: Literal["rigid", "hertz"] = Field(
+        "rigid",
+        description="rigid (wheel follows the rail) or hertz (linearised Hertz spring that "
+        "acts in compression only: contact loss)",
+    )
+    track: TTBITrack = Field(default_factory=TTBITrack)
+    irregularity: Literal["none"] | Irregularity = Field(
+        "none", description="none (smooth rail) or {profile: file.csv}"
+    )
+    bridge_damping: Literal["rayleigh"] = Field(
+        "rayleigh",
+        description="Rayleigh damping of the deck at bridge.damping for its first two bending modes",
+    )
+    time_step: Literal["auto"] | TimeStep = Field(
+        "auto",
+        description="auto: min(1 ms, 1/(20 f)), f the highest frequency of interest (the "
+        "EN 1990 cut-off, the EN 14363 filter, the loaded track frequency); or e.g. '0.5 ms'",
+    )
 
 
 class RulesChoice(Strict):
@@ -374,7 +442,25 @@ class Case(Strict):
     bridge: Bridge
     line: Line
     analysis: Analysis = Field(default_factory=Analysis)
+    ttbi: TTBIOptions = Field(
+        default_factory=TTBIOptions, description="options of the TTBI model (when it runs)"
+    )
     rules: RulesChoice = Field(default_factory=RulesChoice)
+
+    @property
+    def ttbi_track(self) -> str:
+        """The TTBI track type in effect: ttbi.track.type, else bridge.track."""
+        return self.ttbi.track.type or self.bridge.track
+
+    @property
+    def ttbi_track_parameters(self) -> str | None:
+        """The TTBI track parameter set in effect (None without a track)."""
+        kind = self.ttbi_track
+        if kind == "none":
+            return None
+        return self.ttbi.track.parameters or (
+            "zhai-2004" if kind == "ballasted" else "paper-v"
+        )
 
     @model_validator(mode="after")
     def _hslm_b_given(self) -> Case:

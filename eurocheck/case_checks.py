@@ -33,6 +33,7 @@ __all__ = [
     "MAX_ELEMENTS",
     "MAX_SPEEDS",
     "MIN_INTERVALS_PER_SPAN",
+    "TTBI_TRACK_PARAMETERS",
     "reference_problems",
 ]
 
@@ -47,6 +48,9 @@ MIN_INTERVALS_PER_SPAN = 10
 MAX_ELEMENTS = 10_000
 #: Most speeds of the sweep (before the refinement around resonant speeds).
 MAX_SPEEDS = 2_000
+
+#: Track parameter sets of the TTBI track models, and the track type each belongs to.
+TTBI_TRACK_PARAMETERS = {"zhai-2004": "ballasted", "paper-v": "ballastless"}
 
 _HSLM_B = re.compile(r"^\s*HSLM[-_ ]?B\s*$", re.IGNORECASE)
 
@@ -66,6 +70,7 @@ def reference_problems(doc: Any, tree: Any, name: str, base_dir: Path) -> list[P
     _speeds(doc, rules, add)
     _model_size(doc, add)
     _supports(doc, add)
+    _ttbi(doc, base_dir, add)
     return problems
 
 
@@ -263,6 +268,17 @@ def _trains(doc: dict, base_dir: Path, rules, add, problems: list[Problem]) -> N
             if not train.total_load_n > 0:
                 add(loc, f"the train {train.name!r} carries no load (every axle load is 0)")
                 break
+        if _wants_ttbi(doc):
+            from eurocheck.trains.catalogue import VEHICLE_TRAINS, vehicles_for
+
+            bare = [t.name for t in found if vehicles_for(t, rules) is None]
+            if bare:
+                add(
+                    loc,
+                    f"the train {bare[0]!r} has no vehicle data, which the ttbi model needs "
+                    f"(trains with vehicles: {', '.join(VEHICLE_TRAINS)}); run it with the "
+                    "moving-force models only, in a case of its own",
+                )
 
 
 # --------------------------------------------------------------------------- speeds
@@ -417,4 +433,66 @@ def _supports(doc: dict, add) -> None:
             f"the deck is a mechanism ({vertical} support line{'s' if vertical != 1 else ''} "
             "with vertical restraint): give a vertical restraint (pinned, fixed, or a vertical "
             "spring > 0) at two support lines, or at one that is also fixed against rotation",
+        )
+
+
+# --------------------------------------------------------------------------- TTBI
+
+
+def _wants_ttbi(doc: dict) -> bool:
+    models = _get(doc, "analysis", "models", default=[])
+    return isinstance(models, list) and "ttbi" in models
+
+
+def _ttbi(doc: dict, base_dir: Path, add) -> None:
+    """The TTBI options that need more than one value: the track parameters against the track
+    type in effect, and the irregularity profile file (readable, sorted, long enough)."""
+    ttbi = _get(doc, "ttbi", default={})
+    if not isinstance(ttbi, dict):
+        return
+    track = _get(ttbi, "track", default={})
+    track = track if isinstance(track, dict) else {}
+    kind = track.get("type", _get(doc, "bridge", "track"))
+    params = track.get("parameters")
+    if (
+        "type" not in track
+        and isinstance(params, str)
+        and params in TTBI_TRACK_PARAMETERS
+        and isinstance(kind, str)
+        and TTBI_TRACK_PARAMETERS[params] != kind
+    ):
+        add(
+            ("ttbi", "track", "parameters"),
+            f"{params!r} are the parameters of a {TTBI_TRACK_PARAMETERS[params]} track but the "
+            f"track is {kind} (bridge.track); give ttbi.track.type as well",
+        )
+    irr = ttbi.get("irregularity")
+    if not isinstance(irr, dict) or not isinstance(irr.get("profile"), str):
+        return  # 'none' or the schema reports it
+    from eurocheck.profile_file import ProfileFileError, read_profile_file
+
+    loc = ("ttbi", "irregularity", "profile")
+    path = Path(irr["profile"])
+    path = path if path.is_absolute() else base_dir / path
+    x_unit, unit = irr.get("x_unit"), irr.get("unit")
+    try:
+        prof = read_profile_file(
+            path,
+            x_unit if isinstance(x_unit, str) else None,
+            unit if isinstance(unit, str) else None,
+        )
+    except ProfileFileError as exc:
+        add(loc, str(exc))
+        return
+    spans = _get(doc, "bridge", "spans")
+    lengths = [_si(v, "m") for v in spans] if isinstance(spans, list) else []
+    if not lengths or any(v is None for v in lengths):
+        return
+    approach = _si(track.get("approach_length", "30 m"), "m") or 0.0
+    need0, need1 = -approach, float(sum(lengths))
+    if prof.start_m > need0 + 1e-9 or prof.end_m < need1 - 1e-9:
+        add(
+            loc,
+            f"the profile covers x = {prof.start_m:g} .. {prof.end_m:g} m; it must cover at least "
+            f"the approach and the bridge, {need0:g} .. {need1:g} m (x from the bridge start)",
         )

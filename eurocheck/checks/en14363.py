@@ -18,39 +18,12 @@ from eurocheck.checks.common import finding_against_limit, governing_of, has_col
 from eurocheck.checks.finding import Finding
 from eurocheck.checks.ruleset import RuleSet
 from eurocheck.response import Response
+from eurocheck.signals import lowpass
 
 __all__ = ["check_running_safety", "lowpass", "wheel_force_indices"]
 
 #: Envelope columns read beyond the contract's TTBI columns (optional; a TTBI solver adds them).
 OPTIONAL_COLUMNS = ("wheel_force_max_n", "contact_loss_count", "contact_loss_total_s")
-
-
-def lowpass(t_s: np.ndarray, x: np.ndarray, f_c_hz: float, order: int = 4) -> np.ndarray:
-    """Zero-phase Butterworth low-pass filter of a uniformly sampled signal.
-
-    The filter type and order are choices of this tool (EN 14363's exact filter is not
-    encoded: it is recalled, uncertain); zero phase keeps the peaks in place.
-
-    Parameters
-    ----------
-    t_s
-        Time [s], uniformly spaced.
-    x
-        Signal, any unit.
-    f_c_hz
-        Cut-off frequency [Hz].
-    order
-        Butterworth order (applied forwards and backwards).
-    """
-    t = np.asarray(t_s, dtype=float)
-    dt = float(np.mean(np.diff(t)))
-    fs = 1.0 / dt
-    if f_c_hz >= fs / 2:
-        return np.asarray(x, dtype=float).copy()
-    from scipy import signal  # 1 s to import: only when a signal is filtered
-
-    sos = signal.butter(order, f_c_hz, btype="lowpass", fs=fs, output="sos")
-    return signal.sosfiltfilt(sos, np.asarray(x, dtype=float))
 
 
 def wheel_force_indices(

@@ -14,12 +14,36 @@ from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
+
 from eurocheck.trains import hslm as _hslm
 from eurocheck.trains.hslm import hslm_a, hslm_a_names
 from eurocheck.trains.real import parse_train_text
 from eurocheck.trains.train import Train
+from eurocheck.trains.vehicles import (
+    BogieVehicle,
+    VehicleTrain,
+    WheelModelVehicle,
+    hslm_a_vehicles,
+)
 
-__all__ = ["library_names", "library_train", "resolve_trains"]
+__all__ = [
+    "MANCHESTER_BENCHMARK",
+    "VEHICLE_TRAINS",
+    "library_names",
+    "library_train",
+    "manchester_benchmark_train",
+    "resolve_trains",
+    "vehicles_for",
+    "wheel_model_of",
+]
+
+#: Train name of the Manchester benchmark vehicle (one vehicle; Iwnicki 1998 as in TTB-2D).
+MANCHESTER_BENCHMARK = "manchester-benchmark"
+#: The trains that carry vehicle data (for ``analysis.models: [ttbi]``), as the user writes them.
+VEHICLE_TRAINS = ("HSLM-A1 .. HSLM-A10", MANCHESTER_BENCHMARK)
+_MANCHESTER = re.compile(r"^\s*manchester[-_ ]?benchmark\s*$", re.IGNORECASE)
+_HSLM_A_TRAIN = re.compile(r"^HSLM-A\d{1,2}$")
 
 _LIBRARY_PACKAGE = "eurocheck.trains"
 _HSLM_A_ALL = re.compile(r"^\s*HSLM[-_ ]?A\s*$", re.IGNORECASE)
@@ -67,7 +91,52 @@ def library_train(name: str) -> Train:
 
 
 def _available() -> list[str]:
-    return ["HSLM-A", "HSLM-A1 .. HSLM-A10", "HSLM-B", *library_names()]
+    return ["HSLM-A", "HSLM-A1 .. HSLM-A10", "HSLM-B", MANCHESTER_BENCHMARK, *library_names()]
+
+
+def manchester_benchmark_train() -> Train:
+    """The Manchester benchmark vehicle as a moving-force train: its wheelset positions and
+    static wheelset loads (``VehicleTrain.matrices``), so that both models run the same train."""
+    tm = VehicleTrain.single(BogieVehicle.manchester_benchmark()).matrices()
+    vehicle = BogieVehicle.manchester_benchmark()
+    return Train(
+        MANCHESTER_BENCHMARK,
+        tm.wheel_offsets_m.copy(),
+        tm.static_wheel_loads_n.copy(),
+        regular_spacings_m=(),
+        source=vehicle.source,
+        meta={"vehicles": MANCHESTER_BENCHMARK},
+    )
+
+
+def vehicles_for(train: Train, ruleset: Mapping) -> VehicleTrain | None:
+    """The multibody vehicles of ``train`` for TTBI, or ``None`` if it carries no vehicle data.
+
+    The ten HSLM-A trains (:func:`~eurocheck.trains.vehicles.hslm_a_vehicles`, thesis Figure 2.6
+    modes) and ``manchester-benchmark`` (one :class:`BogieVehicle`) have vehicles; their wheelsets
+    are where the moving-force train has its axles, with the same static loads.
+    """
+    if train.meta.get("vehicles") == MANCHESTER_BENCHMARK:
+        return VehicleTrain.single(BogieVehicle.manchester_benchmark(), name=train.name)
+    if _HSLM_A_TRAIN.match(train.name):
+        return hslm_a_vehicles(train.name, ruleset)
+    return None
+
+
+def wheel_model_of(vehicles: VehicleTrain) -> VehicleTrain:
+    """The wheel model (thesis Figure 2.5 (d)) of a vehicle train: its wheelset masses on the
+    rail, the rest of the train a constant force per wheelset (same positions, static loads)."""
+    tm = vehicles.matrices()
+    masses = np.unique(tm.wheel_mass_kg)
+    if masses.size != 1:
+        raise ValueError(f"{vehicles.name}: the wheel model needs one wheelset mass")
+    wheel = WheelModelVehicle(
+        tuple(float(x) for x in tm.wheel_offsets_m),
+        tuple(float(q) for q in tm.static_wheel_loads_n),
+        wheel_mass_kg=float(masses[0]),
+        name=f"{vehicles.name} wheel model",
+    )
+    return VehicleTrain.single(wheel, name=vehicles.name)
 
 
 def _unknown_message(name: str) -> str:
@@ -139,6 +208,8 @@ def resolve_trains(
                     f"unknown train {item!r}: the HSLM-A universal trains are "
                     f"{', '.join('HSLM-' + a for a in hslm_a_names(ruleset))}"
                 ) from None
+        elif _MANCHESTER.match(text):
+            found = [manchester_benchmark_train()]
         elif _HSLM_B.match(text):
             if hslm_b is None:
                 raise ValueError(
