@@ -8,6 +8,7 @@ temporary folder that is moved into place only when everything is written.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import json
 import math
@@ -29,9 +30,9 @@ import pandas as pd
 
 from eurocheck import OUTPUT_FORMATS, __version__
 from eurocheck.case import Case, CaseError, Problem, case_input_table, load_case
-from eurocheck.checks import RuleSet, en1990_a2, en1991_2, load_ruleset
+from eurocheck.checks import RuleSet, en1990_a2, en1991_2, en14363, load_ruleset
 from eurocheck.checks import evaluate as checks
-from eurocheck.checks.context import CheckContext, FigureA23Table
+from eurocheck.checks.context import CheckContext, FigureA23Table, IrregularityProfile
 from eurocheck.checks.finding import Finding
 from eurocheck.outdir import check_output_folder, commit_output_folder, staging_folder
 from eurocheck.resources import rules_dir
@@ -255,12 +256,15 @@ def _run(
         bridge = _bridge_model(case, rs, located, messages)
         speeds, resonances = _speeds(case, rs, trains, bridge.modes.frequencies_hz)
         _check_time_step(case, bridge, speeds, located)
+        ttbi = _ttbi_plan(case, rs, bridge, trains, path.parent, located)
     with clock("solve"):
-        responses = _solve(case, rs, bridge, trains, speeds, resonances, jobs, progress)
+        responses = _solve(case, rs, bridge, trains, speeds, resonances, jobs, progress, ttbi)
     with clock("checks"):
         il = _influence(case, bridge.beam)
         static = _static(case, rs, il)
         context = _check_context(case, rs, bridge, static)
+        if ttbi is not None and ttbi.irregularity is not None:
+            context.irregularity = ttbi.irregularity
         findings = checks.evaluate_checks(context, responses, rs)
     with clock("results"):
         done = _Analysed(bridge.beam, il, responses, static, context, findings)
@@ -367,6 +371,88 @@ def _check_time_step(
         )
 
 
+@dataclass(frozen=True)
+class TTBIPlan:
+    """What the TTBI model of a case runs: each train with its vehicles, and the setup."""
+
+    trains: list[tuple[Train, Any]]  # (Train, eurocheck.trains.vehicles.VehicleTrain)
+    setup: Any  # eurocheck.solvers.ttbi_sweep.TTBISetup
+    irregularity: IrregularityProfile | None = None
+
+
+def _ttbi_plan(
+    case: Case,
+    rs: RuleSet,
+    bridge: BridgeModel,
+    trains: Sequence[Train],
+    base: Path,
+    located: Callable,
+) -> TTBIPlan | None:
+    """The TTBI model's vehicles, track, contact, profile and time step (``None`` when the
+    case does not run it). A user time step above the rule is refused, located."""
+    if "ttbi" not in case.analysis.models:
+        return None
+    from eurocheck.solvers.ttbi_sweep import TTBISetup, ttbi_time_step
+    from eurocheck.trains.catalogue import vehicles_for, wheel_model_of
+
+    opts = case.ttbi
+    pairs = []
+    for t in trains:
+        vt = vehicles_for(t, rs)
+        if vt is None:  # load_case refuses it already: the safety net
+            raise located("analysis.trains", f"the train {t.name!r} has no vehicle data (ttbi)")
+        pairs.append((t, wheel_model_of(vt) if opts.vehicle_model == "wheel" else vt))
+    kind, params = case.ttbi_track, case.ttbi_track_parameters
+    track = None
+    if params == "zhai-2004":
+        from eurocheck.track.ballasted import BallastedTrack
+
+        track = BallastedTrack.zhai_2004()
+    elif params == "paper-v":
+        from eurocheck.track.slab import SlabTrack
+
+        track = SlabTrack.paper_v()
+    f_wheel = float(rs.param("en14363.wheel-unloading", "f_lowpass"))
+    auto, limit, rule = ttbi_time_step(float(bridge.modes.cutoff_hz), f_wheel, track)
+    if opts.time_step == "auto":
+        dt, dt_rule = auto, f"auto: {rule}"
+    else:
+        dt = float(opts.time_step)
+        if dt > limit * (1 + 1e-9):
+            raise located(
+                "ttbi.time_step",
+                f"{dt * 1e3:g} ms is too coarse for the TTBI model: {rule}",
+            )
+        dt_rule = f"given: {dt * 1e3:g} ms ({rule})"
+    profile, profile_name, irregularity = None, "none (smooth rail)", None
+    if opts.irregularity != "none":
+        from eurocheck.profile_file import ProfileFileError, read_profile_file
+        from eurocheck.track.profiles import SplineProfile
+
+        irr = opts.irregularity
+        p = Path(irr.profile)
+        try:
+            pf = read_profile_file(p if p.is_absolute() else base / p, irr.x_unit, irr.unit)
+        except ProfileFileError as exc:
+            raise located("ttbi.irregularity.profile", str(exc)) from None
+        profile, profile_name = SplineProfile(pf.x_m, pf.r_m), pf.path.name
+        step = float(np.min(np.diff(pf.x_m)))
+        x = np.arange(pf.start_m, pf.end_m + 1e-9, step)
+        irregularity = IrregularityProfile(x, np.interp(x, pf.x_m, pf.r_m), pf.path.name)
+    setup = TTBISetup(
+        track=track,
+        track_name=kind if params is None else f"{kind} ({params})",
+        approach_m=opts.track.approach_length,
+        contact=opts.contact,
+        vehicle_model=opts.vehicle_model,
+        dt_s=dt,
+        dt_rule=dt_rule,
+        profile=profile,
+        profile_name=profile_name,
+    )
+    return TTBIPlan(pairs, setup, irregularity)
+
+
 def _solve(
     case: Case,
     rs: RuleSet,
@@ -376,11 +462,19 @@ def _solve(
     resonances: list[dict[str, Any]],
     jobs: int,
     progress: Progress | None,
+    ttbi: TTBIPlan | None = None,
 ) -> list[Response]:
-    """One moving-force response per model of the case (with or without Δζ)."""
+    """One response per model of the case: moving force (with or without Δζ), TTBI."""
     zeta, zeta_source = _zeta(case, rs)
     responses = []
     for model in case.analysis.models:
+        if model == "ttbi":
+            assert ttbi is not None
+            responses.append(
+                _solve_ttbi(rs, bridge, ttbi, speeds, zeta, zeta_source, jobs, progress)
+            )
+            responses[-1].info["resonant_speeds"] = resonances
+            continue
         damping = {"zeta": zeta, "delta_zeta": 0.0, "source": zeta_source}
         if model == "moving-force+additional-damping":
             dz, how = _delta_zeta(case, rs)
@@ -410,6 +504,42 @@ def _solve(
         resp.info["resonant_speeds"] = resonances
         responses.append(resp)
     return responses
+
+
+def _solve_ttbi(
+    rs: RuleSet,
+    bridge: BridgeModel,
+    plan: TTBIPlan,
+    speeds: np.ndarray,
+    zeta: float,
+    zeta_source: str,
+    jobs: int,
+    progress: Progress | None,
+) -> Response:
+    """The TTBI sweep; wheel forces reduced by the EN 14363 procedure of the rules in effect."""
+    from eurocheck.solvers.ttbi_sweep import solve_ttbi_sweep
+
+    def report(done: int, total: int) -> None:
+        if progress:
+            progress("ttbi", done, total)
+
+    resp = solve_ttbi_sweep(
+        bridge.beam,
+        bridge.modes,
+        plan.trains,
+        speeds,
+        zeta=zeta,
+        points_m=bridge.points_m,
+        setup=plan.setup,
+        wheel_indices=functools.partial(en14363.wheel_force_indices, ruleset=rs),
+        model="ttbi",
+        jobs=jobs,
+        progress=report,
+    )
+    resp.damping.update(
+        {"zeta": zeta, "delta_zeta": 0.0, "zeta_total": zeta, "source": zeta_source}
+    )
+    return resp
 
 
 def _check_context(

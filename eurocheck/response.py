@@ -31,13 +31,19 @@ ENVELOPE_COLUMNS = (
     "phi_dyn_moment",  # φ'dyn for the bending moment (sagging)
     "shear_max_n",  # max |shear force|, dynamic [N]
     "end_rotation_max_rad",  # max |rotation| at the bridge ends [rad]
-    # TTBI columns (NaN for the moving-force model)
+    # TTBI columns (NaN for the moving-force model; TTBI_COLUMNS)
     "wheel_unloading_max",
     "contact_loss_max_s",
     "car_body_acc_max_ms2",
+    "deck_acc_unfiltered_max_ms2",  # TTBI: max |deck acceleration| before the low-pass filter
 )
 
-TTBI_COLUMNS = ("wheel_unloading_max", "contact_loss_max_s", "car_body_acc_max_ms2")
+TTBI_COLUMNS = (
+    "wheel_unloading_max",
+    "contact_loss_max_s",
+    "car_body_acc_max_ms2",
+    "deck_acc_unfiltered_max_ms2",
+)
 
 
 @dataclass
@@ -68,6 +74,12 @@ class TimeHistory:
     deck_acc_ms2: np.ndarray
     deck_disp_m: np.ndarray  # upward positive, as solved
     quantity: str = "governing deck acceleration"
+    #: TTBI only: wheel–rail force of the worst wheel [N] (compressive positive) and the
+    #: vertical acceleration of the car body of largest acceleration [m/s²], on ``t_s``.
+    wheel_force_n: np.ndarray | None = None
+    wheel: str = ""
+    car_body_acc_ms2: np.ndarray | None = None
+    car_body: str = ""
 
 
 @dataclass
