@@ -377,6 +377,8 @@ class TTBIPlan:
 
     trains: list[tuple[Train, Any]]  # (Train, eurocheck.trains.vehicles.VehicleTrain)
     setup: Any  # eurocheck.solvers.ttbi_sweep.TTBISetup
+    beam: BeamModel  # the deck without the mass of the modelled track (the track carries it)
+    track_mass_kg_m: float
     irregularity: IrregularityProfile | None = None
 
 
@@ -412,6 +414,7 @@ def _ttbi_plan(
         from eurocheck.track.slab import SlabTrack
 
         track = SlabTrack.paper_v()
+    beam, m_track = _ttbi_deck(case, bridge, track, located)
     f_wheel = float(rs.param("en14363.wheel-unloading", "f_lowpass"))
     auto, limit, rule = ttbi_time_step(float(bridge.modes.cutoff_hz), f_wheel, track)
     if opts.time_step == "auto":
@@ -450,7 +453,40 @@ def _ttbi_plan(
         profile=profile,
         profile_name=profile_name,
     )
-    return TTBIPlan(pairs, setup, irregularity)
+    return TTBIPlan(pairs, setup, beam, m_track, irregularity)
+
+
+def _ttbi_deck(
+    case: Case, bridge: BridgeModel, track: Any, located: Callable
+) -> tuple[BeamModel, float]:
+    """The deck beam of the TTBI model: ``bridge.mass`` includes the track (as the moving-force
+    model needs it), and the TTBI track model carries its own rails, sleepers and ballast (or
+    slab) on the deck, so their mass per length is taken off the deck (same mesh, same EI)."""
+    if track is None:
+        return bridge.beam, 0.0
+    m_track = float(
+        track.rail_mass_kg_m + track.slab_mass_kg_m
+        if hasattr(track, "slab_mass_kg_m")
+        else track.rail_mass_kg_m + (track.sleeper_mass_kg + track.ballast_mass_kg)
+        / track.sleeper_spacing_m
+    )
+    masses = case.bridge.per_span("mass")
+    if min(masses) <= m_track:
+        raise located(
+            "bridge.mass",
+            f"{min(masses):g} kg/m is not more than the mass of the TTBI track model on the deck "
+            f"({m_track:.4g} kg/m), which bridge.mass includes",
+        )
+    b = case.bridge
+    beam = build_beam(
+        b.spans,
+        b.per_span("bending_stiffness"),
+        [m - m_track for m in masses],
+        supports_of(case),
+        element_length_m=float(bridge.beam.element_lengths_m.max()),
+        continuous=b.is_continuous,
+    )
+    return beam, m_track
 
 
 def _solve(
@@ -524,7 +560,7 @@ def _solve_ttbi(
             progress("ttbi", done, total)
 
     resp = solve_ttbi_sweep(
-        bridge.beam,
+        plan.beam,
         bridge.modes,
         plan.trains,
         speeds,
@@ -538,6 +574,12 @@ def _solve_ttbi(
     )
     resp.damping.update(
         {"zeta": zeta, "delta_zeta": 0.0, "zeta_total": zeta, "source": zeta_source}
+    )
+    resp.info["deck_mass"] = (
+        f"bridge.mass less the track model's {plan.track_mass_kg_m:.4g} kg/m (rails, "
+        "sleepers and ballast, or slab, are masses of the track model)"
+        if plan.track_mass_kg_m
+        else "bridge.mass (no track modelled)"
     )
     return resp
 

@@ -635,12 +635,15 @@ def _ttbi_figure(results: Results, resp: Response, figs: _Figures) -> dict[str, 
     """TTBI quantities against speed, when the envelope has them, with the findings' limits."""
     from eurocheck.report import figures as F
 
+    def finding(fid: str) -> Finding | None:  # the TTBI findings carry the model in their id
+        return results.finding(f"{fid}[{resp.model}]") or results.finding(fid)
+
     lims: dict[str, list[Any]] = {}
     for column, (fid, scale, unit) in TTBI_LIMITS.items():
-        lim = _limit_from(results.finding(fid), scale, unit)
+        lim = _limit_from(finding(fid), scale, unit)
         if lim is not None:
             lims[column] = [lim]
-    cb = results.finding(COMFORT_ID)
+    cb = finding(COMFORT_ID)
     if cb is not None:
         levels = cb.details.get("levels")
         if isinstance(levels, Mapping) and levels:

@@ -1,0 +1,34 @@
+# Train–track–bridge interaction: a 20 m prestressed-concrete span on slab (ballastless) track,
+# n0 ≈ 5 Hz, HSLM-A1 at two speeds up to its resonance (n0 · D = 5.0 Hz × 18 m ≈ 324 km/h).
+# The moving-force model and the TTBI model run the same train at the same speeds; the TTBI
+# model adds running safety (EN 14363 wheel unloading, contact loss) and passenger comfort
+# (EN 1990 A2.4.4.3 car-body acceleration), and shows the interaction's reduction of the deck
+# response. A TTBI passage of an HSLM-A train takes ~15–25 s, hence the two speeds: the speed
+# range finding fails on purpose (EN 1991-2 6.4.6.2 asks for the full range; widen
+# analysis.speeds and use --jobs for a design run).
+name: Simply supported 20 m span, slab track, TTBI
+bridge:
+  spans: [20 m]
+  bending_stiffness: 1.6211e10 N*m**2
+  mass: 10 t/m
+  damping: 1 %
+  construction: prestressed-concrete
+  supports: [pinned, pinned]
+  track: ballastless
+line:
+  max_line_speed: 300 km/h
+  track_maintenance: careful
+analysis:
+  trains: [HSLM-A1]            # TTBI runs trains with vehicle data: HSLM-A1..A10, manchester-benchmark
+  speeds: {min: 305 km/h, max: 325 km/h, step: 20 km/h, refine: false}
+  models: [moving-force, ttbi]
+ttbi:
+  vehicle_model: full          # full (car bodies, bogies, wheelsets) | wheel
+  contact: rigid               # rigid | hertz (contact loss)
+  track:
+    type: ballastless          # ballasted | ballastless | none (default: bridge.track)
+    approach_length: 30 m
+    parameters: paper-v        # zhai-2004 (ballasted) | paper-v (slab)
+  irregularity: none           # or {profile: my-profile.csv}
+  bridge_damping: rayleigh     # bridge.damping at the first two bending modes
+  time_step: auto              # min(1 ms, 1/(20 f)), f the highest frequency of interest
