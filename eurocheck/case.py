@@ -349,7 +349,6 @@ class Analysis(Strict):
 # --------------------------------------------------------------------------- TTBI
 
 
-
 class TTBITrack(Strict):
     """The track modelled under the train in a TTBI run (rails, fastenings, sleepers/slab)."""
 
@@ -458,9 +457,7 @@ class Case(Strict):
         kind = self.ttbi_track
         if kind == "none":
             return None
-        return self.ttbi.track.parameters or (
-            "zhai-2004" if kind == "ballasted" else "paper-v"
-        )
+        return self.ttbi.track.parameters or ("zhai-2004" if kind == "ballasted" else "paper-v")
 
     @model_validator(mode="after")
     def _hslm_b_given(self) -> Case:

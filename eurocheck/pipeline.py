@@ -467,8 +467,8 @@ def _ttbi_deck(
     m_track = float(
         track.rail_mass_kg_m + track.slab_mass_kg_m
         if hasattr(track, "slab_mass_kg_m")
-        else track.rail_mass_kg_m + (track.sleeper_mass_kg + track.ballast_mass_kg)
-        / track.sleeper_spacing_m
+        else track.rail_mass_kg_m
+        + (track.sleeper_mass_kg + track.ballast_mass_kg) / track.sleeper_spacing_m
     )
     masses = case.bridge.per_span("mass")
     if min(masses) <= m_track:

@@ -54,7 +54,9 @@ def _factor(unit: str, what: str) -> float:
         raise ProfileFileError(f"the {what} unit {unit!r} is not a length: {exc}") from None
 
 
-def read_profile_file(path: Path, x_unit: str | None = None, unit: str | None = None) -> ProfileFile:
+def read_profile_file(
+    path: Path, x_unit: str | None = None, unit: str | None = None
+) -> ProfileFile:
     """Read and check a profile file.
 
     Raises

@@ -134,7 +134,9 @@ def static_deflection(
         s = np.clip(x[inside] / h, 0, load_x.size - 1)
         i0 = np.minimum(np.floor(s).astype(int), load_x.size - 2)
         w = s - i0
-        out[inside] += p * ((1 - w)[:, None] * il.deflection[i0] + w[:, None] * il.deflection[i0 + 1])
+        out[inside] += p * (
+            (1 - w)[:, None] * il.deflection[i0] + w[:, None] * il.deflection[i0 + 1]
+        )
     per_point = out.max(axis=0)
     return per_point, float(points_m[int(np.argmax(per_point))])
 
@@ -240,7 +242,7 @@ def solve_ttbi_sweep(
     facts: dict[str, dict[str, Any]] = {}
     tension = False
     try:
-        for k, ((train, vt, v), r) in enumerate(zip(tasks, results_iter, strict=True)):
+        for k, ((train, _, v), r) in enumerate(zip(tasks, results_iter, strict=True)):
             acc_f = lowpass(r.t_s, r.deck_acc_ms2, f_c)
             acc_pt = np.abs(acc_f).max(axis=0)
             ia = int(np.argmax(acc_pt))
@@ -341,8 +343,7 @@ def solve_ttbi_sweep(
         "speeds_kmh": (speeds * 3.6).tolist(),
         "trains": facts,
         "contact_tension": tension,
-        "static_deflection": "static wheel loads crawling over the bare deck (FE influence "
-        "lines)",
+        "static_deflection": "static wheel loads crawling over the bare deck (FE influence lines)",
         "wall_s": time.perf_counter() - t0,
     }
     damping = {"zeta": float(zeta), "rayleigh": "bridge damping at its first two bending modes"}

@@ -39,8 +39,17 @@ def test_ttbi_case_end_to_end(tmp_path: Path):
     case.write_text(CASE, encoding="utf-8")
     out = tmp_path / "out"
     proc = subprocess.run(
-        [sys.executable, "-m", "eurocheck.cli", str(case), "--out", str(out)]
-        + ["--format", "json,csv", "--quiet"],
+        [
+            sys.executable,
+            "-m",
+            "eurocheck.cli",
+            str(case),
+            "--out",
+            str(out),
+            "--quiet",
+            "--format",
+            "json,csv",
+        ],
         capture_output=True,
         text=True,
         timeout=300,
@@ -81,4 +90,7 @@ def test_ttbi_case_end_to_end(tmp_path: Path):
     mf = env[env["model"] == "moving-force"]
     assert mf["deck_acc_unfiltered_max_ms2"].isna().all()
     # the same train: the same static deflection in both models
-    assert abs(ttbi["deck_disp_static_max_m"].iloc[0] / mf["deck_disp_static_max_m"].iloc[0] - 1) < 1e-3
+    assert (
+        abs(ttbi["deck_disp_static_max_m"].iloc[0] / mf["deck_disp_static_max_m"].iloc[0] - 1)
+        < 1e-3
+    )

@@ -59,7 +59,12 @@ def test_ttbi_is_a_model_and_its_section_loads(tmp_path):
     assert plain.ttbi_track == "ballastless" and plain.ttbi_track_parameters == "paper-v"
     assert plain.ttbi.time_step == "auto" and plain.ttbi.irregularity == "none"
     # additional damping with ttbi stays allowed (the checks treat it)
-    load_case(write(tmp_path, BASE.replace("[moving-force, ttbi]", "[moving-force+additional-damping, ttbi]")))
+    load_case(
+        write(
+            tmp_path,
+            BASE.replace("[moving-force, ttbi]", "[moving-force+additional-damping, ttbi]"),
+        )
+    )
 
 
 def test_every_ttbi_problem_is_located_at_once(tmp_path):
@@ -74,7 +79,11 @@ def test_every_ttbi_problem_is_located_at_once(tmp_path):
     out = problems_of(write(tmp_path, text))
     joined = "\n".join(out)
     assert len(out) == 5, joined
-    assert any(p.startswith(f"{tmp_path / 'bridge.yaml'}:13: analysis.trains[2]: ") and "no vehicle data" in p for p in out), joined
+    assert any(
+        p.startswith(f"{tmp_path / 'bridge.yaml'}:13: analysis.trains[2]: ")
+        and "no vehicle data" in p
+        for p in out
+    ), joined
     assert any(":17: ttbi.vehicle_model: " in p for p in out), joined
     assert any(":19: ttbi.track.parameters: " in p and "ballasted" in p for p in out), joined
     assert any(":20: ttbi.irregularity.profile: no such profile file" in p for p in out), joined
@@ -92,7 +101,10 @@ def test_parameters_of_another_track_type(tmp_path):
     [
         ("x [m], elevation [mm]\n-40, 0\n10, 1\n5, 2\n30, 0\n", "x must be strictly ascending"),
         ("x [m], elevation [mm]\n-40, 0\n", "at least 2 samples"),
-        ("x [m], elevation [mm]\n-40, 0\n10, 1\n", "must cover at least the approach and the bridge"),
+        (
+            "x [m], elevation [mm]\n-40, 0\n10, 1\n",
+            "must cover at least the approach and the bridge",
+        ),
         ("x, elevation\n-40, 0\n30, 1\n", "no unit for x"),
         ("x [m], elevation [mm]\n-40, 0\n0, abc\n30, 0\n", "not a number"),
         ("x [m], elevation [s]\n-40, 0\n30, 0\n", "not a length"),
