@@ -326,6 +326,15 @@ def _analysis_rows(results: Results, model: str) -> list[dict[str, str]]:
     ):
         if key in info:
             rows.append(_kv(label, "yes" if info[key] else "no"))
+    for key, label in (  # the TTBI model's facts
+        ("vehicle_model", "vehicle model"),
+        ("contact", "wheel–rail contact"),
+        ("track", "track model"),
+        ("rail_irregularity", "rail irregularity"),
+        ("deck_mass", "deck mass"),
+    ):
+        if info.get(key):
+            rows.append(_kv(label, str(info[key])))
     return rows
 
 
@@ -640,9 +649,12 @@ def _ttbi_figure(results: Results, resp: Response, figs: _Figures) -> dict[str, 
 
     lims: dict[str, list[Any]] = {}
     for column, (fid, scale, unit) in TTBI_LIMITS.items():
-        lim = _limit_from(finding(fid), scale, unit)
-        if lim is not None:
-            lims[column] = [lim]
+        f = finding(fid)
+        lim = _limit_from(f, scale, unit)
+        if lim is not None:  # a short label: the clause text would squeeze the panels
+            u = f.unit if unit is None else unit
+            label = f"limit {fmt(lim.value)} {u} ({f.standard})".replace(" ()", "")
+            lims[column] = [F.Limit(lim.value, label.replace("  ", " "))]
     cb = finding(COMFORT_ID)
     if cb is not None:
         levels = cb.details.get("levels")
