@@ -169,9 +169,10 @@ def test_hslm_b_needs_n_and_d():
     assert "analysis.hslm_b is missing" in msg and "Figure 6.14" in msg
 
 
-def test_ttbi_is_refused_clearly():
-    (msg,) = problems(replace("models: [moving-force]", "models: [ttbi]"))
-    assert "bridge.yaml:16: analysis.models:" in msg and "not available" in msg
+def test_ttbi_is_a_model():
+    """TTBI is wired (it was refused before); its trains need vehicle data (HSLM-A has it)."""
+    case = parse_case_text(replace("models: [moving-force]", "models: [ttbi]"), "bridge.yaml")
+    assert case.analysis.models == ["ttbi"]
 
 
 def test_malformed_yaml_has_a_line():

@@ -1,0 +1,86 @@
+"""The TTBI sweep (``eurocheck.solvers.ttbi_sweep``): the envelope columns it fills, the
+governing histories, progress, and identical results for any number of worker processes."""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from eurocheck.checks import en14363, load_ruleset
+from eurocheck.response import ENVELOPE_COLUMNS
+from eurocheck.solvers.ttbi_sweep import TTBISetup, solve_ttbi_sweep, ttbi_time_step
+from eurocheck.structure import Support, build_beam
+from eurocheck.structure.modal import modal_analysis
+from eurocheck.track.slab import SlabTrack
+from eurocheck.trains.catalogue import MANCHESTER_BENCHMARK, resolve_trains, vehicles_for
+
+RULES = load_ruleset()
+
+
+def sweep(jobs: int, progress=None):
+    beam = build_beam([15.0], [1.2e10], [12000.0], [Support.pinned(), Support.pinned()])
+    points = np.linspace(0.0, 15.0, 31)
+    modes = modal_analysis(beam, max_frequency_hz=40.0, points_m=points)
+    (train,) = resolve_trains([MANCHESTER_BENCHMARK], RULES)
+    setup = TTBISetup(
+        track=None,
+        track_name="none",
+        approach_m=0.0,
+        contact="hertz",
+        vehicle_model="full",
+        dt_s=1e-3,
+        dt_rule="test",
+    )
+    return solve_ttbi_sweep(
+        beam,
+        modes,
+        [(train, vehicles_for(train, RULES))],
+        np.array([150.0, 200.0]) / 3.6,
+        zeta=0.02,
+        points_m=points,
+        setup=setup,
+        wheel_indices=functools.partial(en14363.wheel_force_indices, ruleset=RULES),
+        jobs=jobs,
+        progress=progress,
+    )
+
+
+def test_columns_histories_progress_and_jobs():
+    calls = []
+    one = sweep(1, lambda d, t: calls.append((d, t)))
+    assert calls == [(1, 2), (2, 2)]
+    env = one.envelopes
+    assert list(env.columns[: len(ENVELOPE_COLUMNS)]) == list(ENVELOPE_COLUMNS)
+    for col in (
+        "deck_acc_max_ms2",
+        "deck_disp_max_m",
+        "phi_dyn",
+        "wheel_unloading_max",
+        "contact_loss_max_s",
+        "car_body_acc_max_ms2",
+        "wheel_force_max_n",
+        "wheel_force_min_n",
+        "deck_acc_unfiltered_max_ms2",
+    ):
+        assert env[col].notna().all(), col
+    assert env["moment_max_nm"].isna().all()
+    assert (env["wheel_force_min_n"] < env["wheel_force_max_n"]).all()
+    (h,) = one.histories
+    assert h.train == MANCHESTER_BENCHMARK and h.model == "ttbi"
+    assert h.wheel_force_n is not None and h.car_body_acc_ms2 is not None
+    assert h.t_s.shape == h.deck_acc_ms2.shape == h.wheel_force_n.shape
+    assert np.abs(h.deck_acc_ms2).max() == pytest.approx(env["deck_acc_max_ms2"].max())
+    assert one.info["contact"] == "hertz" and one.info["vehicle_model"] == "full"
+    two = sweep(2)
+    pd.testing.assert_frame_equal(one.envelopes, two.envelopes)
+
+
+def test_time_step_rule():
+    auto, limit, rule = ttbi_time_step(30.0, 20.0, None)
+    assert limit == pytest.approx(1 / 600) and auto == pytest.approx(1e-3)
+    auto, limit, rule = ttbi_time_step(80.0, 20.0, SlabTrack.paper_v())
+    assert limit == pytest.approx(1 / 1600) and auto == limit
+    assert "cut-off 80.0 Hz" in rule and "loaded track" in rule
