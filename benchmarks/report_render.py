@@ -1,9 +1,11 @@
-"""Time the report rendering beyond the analysis (issue: ≤ 5 s for the full HSLM-A report).
+"""Time the report rendering beyond the analysis (issue "Whole-process speed": report in ~2 s).
 
-Runs the shipped 20 m example once (10 HSLM-A trains × the refined speed grid), then renders
-report.html + report.pdf from its results: the first render (imports matplotlib and WeasyPrint)
-and the median of five more. Usage: ``python benchmarks/report_render.py [CASE.yaml] [--quick]`` (``--quick``: one timed
-render, for the smoke test).
+Runs a case once (default: the shipped 20 m example, 10 HSLM-A trains × the refined speed
+grid), then renders report.html + report.pdf from its results: the first render (imports
+matplotlib and WeasyPrint) and the median of five more, split into where the time goes
+(figures, HTML templating, WeasyPrint layout, WeasyPrint write incl. font subsetting), with the
+SVG/HTML/PDF sizes. Usage: ``python benchmarks/report_render.py [CASE.yaml] [--quick]``
+(``--quick``: one timed render, for the smoke test).
 """
 
 from __future__ import annotations
@@ -32,25 +34,47 @@ def main() -> None:
         f"analysis: {time.perf_counter() - t0:.2f} s ({n_rows} envelope rows, models {[r.model for r in run.responses]})"
     )
 
-    from eurocheck.report import write_report
+    from eurocheck.report import render as R
 
-    times = []
+    stages = ("figures", "html templating", "WeasyPrint layout", "WeasyPrint write")
+    runs: list[dict[str, float]] = []
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(repeat + 1):
             out = Path(tmp) / f"r{i}"
             out.mkdir()
-            t = time.perf_counter()
-            write_report(run.results, run.responses, out, ("pdf", "html"))
-            times.append(time.perf_counter() - t)
+            # the same steps as write_report(..., ("pdf", "html")), timed one by one
+            t = [time.perf_counter()]
+            ctx = R.build_context(run.results, run.responses)
+            t.append(time.perf_counter())
+            html = R.html_from_context(ctx)
+            (out / "report.html").write_text(html, encoding="utf-8")
+            t.append(time.perf_counter())
+            doc = R.layout_pdf(html)
+            t.append(time.perf_counter())
+            R.write_pdf(doc, html, out / "report.pdf", R._date(run.results)[0])
+            t.append(time.perf_counter())
+            runs.append({s: b - a for s, a, b in zip(stages, t[:-1], t[1:], strict=True)})
         from pypdf import PdfReader
 
         pages = len(PdfReader(out / "report.pdf").pages)
+        svg = [f["svg"] for f in R._all_figures(ctx)]
+        sizes = (
+            f"{len(svg)} figures, SVG {sum(len(x.encode()) for x in svg) / 1e3:.0f} kB "
+            f"(largest {max((len(x.encode()) for x in svg), default=0) / 1e3:.0f} kB), "
+            f"HTML {(out / 'report.html').stat().st_size / 1e3:.0f} kB, "
+            f"PDF {(out / 'report.pdf').stat().st_size / 1e3:.0f} kB"
+        )
+    times = [sum(r.values()) for r in runs]
     print(f"first render (imports included): {times[0]:.2f} s")
     rest = times[1:]
     print(
-        f"render median of {len(rest)}: {statistics.median(rest):.2f} s (runs: {', '.join(f'{t:.2f}' for t in rest)})  target <= 5 s"
+        f"render median of {len(rest)}: {statistics.median(rest):.2f} s (runs: {', '.join(f'{t:.2f}' for t in rest)})  target <= 2 s"
     )
+    print(f"where the render time goes (median of {len(rest)} s):")
+    for s in stages:
+        print(f"  {s:<18} {statistics.median(r[s] for r in runs[1:]):6.2f}")
     print(f"pages: {pages}")
+    print(f"sizes: {sizes}")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 

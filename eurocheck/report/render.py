@@ -921,9 +921,13 @@ def _env() -> Any:
 
 def render_html(results: Results, responses: Sequence[Response]) -> str:
     """The standalone report HTML (CSS and SVG figures inline)."""
+    return html_from_context(build_context(results, responses))
+
+
+def html_from_context(ctx: dict[str, Any]) -> str:
+    """Fill the templates with a :func:`build_context` context (the figures already drawn)."""
     import markupsafe
 
-    ctx = build_context(results, responses)
     css = (templates_dir() / "report.css").read_text(encoding="utf-8")
     ctx["css"] = markupsafe.Markup(css)
     for f in _all_figures(ctx):
@@ -956,15 +960,24 @@ def _source_date_epoch(iso: str) -> Iterator[None]:
         os.environ.pop("SOURCE_DATE_EPOCH", None)
 
 
-def _write_pdf(html: str, path: Path, iso_date: str) -> None:
+def layout_pdf(html: str) -> Any:
+    """Lay the report HTML out in pages (a WeasyPrint document, not written yet)."""
     try:
         import weasyprint
     except (ImportError, OSError) as exc:  # OSError: Pango/fonts missing on a headless host
-        raise ReportError(_no_weasyprint(path.name, exc)) from exc
+        raise ReportError(_no_weasyprint("report.pdf", exc)) from exc
+    return weasyprint.HTML(string=html, base_url=str(templates_dir())).render()
+
+
+def write_pdf(doc: Any, html: str, path: Path, iso_date: str) -> None:
+    """Write the laid-out document ``doc`` of ``html`` (its hash is the PDF identifier)."""
     ident = hashlib.sha256(html.encode("utf-8")).hexdigest()[:32].encode("ascii")
-    doc = weasyprint.HTML(string=html, base_url=str(templates_dir())).render()
     with _source_date_epoch(iso_date):
         doc.write_pdf(path, pdf_identifier=ident)
+
+
+def _write_pdf(html: str, path: Path, iso_date: str) -> None:
+    write_pdf(layout_pdf(html), html, path, iso_date)
 
 
 def _no_weasyprint(name: str, exc: BaseException) -> str:
