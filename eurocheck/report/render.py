@@ -969,10 +969,65 @@ def layout_pdf(html: str) -> Any:
     return weasyprint.HTML(string=html, base_url=str(templates_dir())).render()
 
 
+def _drop_first_subsetter(base: type) -> type:
+    """A fontTools ``Subsetter`` that drops the tables it is told to drop before it starts.
+
+    fontTools (4.6x) decompiles GSUB/GPOS/GDEF at the start of every subset, even when they
+    are then dropped, as WeasyPrint asks: for the DejaVu faces of a report that is most of the
+    subsetting time. Dropping them first gives the same font bytes.
+    """
+
+    class Subsetter(base):  # type: ignore[misc, valid-type]
+        def subset(self, font: Any) -> None:
+            o = self.options
+            drop = [  # the tables _prune_pre_subset would drop, decided before any is dropped
+                tag
+                for tag in font.keys()
+                if tag != "GlyphOrder"
+                and (
+                    tag.strip() in o.drop_tables
+                    or (tag.strip() in o.hinting_tables and not o.hinting)
+                    or (tag == "kern" and not o.legacy_kern and "GPOS" in font)
+                )
+            ]
+            for tag in drop:
+                del font[tag]
+            super().subset(font)
+
+    return Subsetter
+
+
+@contextmanager
+def _fast_font_subset() -> Iterator[None]:
+    """While a PDF is written, let WeasyPrint's fontTools subsetting drop tables first.
+
+    Only WeasyPrint's module reference to ``fontTools.subset`` is swapped, and put back
+    afterwards; with HarfBuzz-subset installed WeasyPrint does not use fontTools at all.
+    """
+    try:
+        from types import SimpleNamespace
+
+        from fontTools import subset
+        from weasyprint.pdf import fonts
+    except ImportError:  # pragma: no cover - another WeasyPrint layout: leave it alone
+        yield
+        return
+    if getattr(fonts, "subset", None) is not subset:  # pragma: no cover
+        yield
+        return
+    fonts.subset = SimpleNamespace(  # type: ignore[assignment]
+        Options=subset.Options, Subsetter=_drop_first_subsetter(subset.Subsetter)
+    )
+    try:
+        yield
+    finally:
+        fonts.subset = subset
+
+
 def write_pdf(doc: Any, html: str, path: Path, iso_date: str) -> None:
     """Write the laid-out document ``doc`` of ``html`` (its hash is the PDF identifier)."""
     ident = hashlib.sha256(html.encode("utf-8")).hexdigest()[:32].encode("ascii")
-    with _source_date_epoch(iso_date):
+    with _source_date_epoch(iso_date), _fast_font_subset():
         doc.write_pdf(path, pdf_identifier=ident)
 
 
