@@ -103,6 +103,11 @@ def _slim(el: ET.Element, refs: set[str], prefix: str) -> None:
             key, sep, value = decl.partition(":")
             if sep and key.strip() and el.get(key.strip()) is None:
                 el.set(key.strip(), value.strip())
+    if el.get("transform", "").startswith("rotate(-0 "):  # matplotlib's unrotated text
+        del el.attrib["transform"]
+    family = el.get("font-family")
+    if family is not None and "sans-serif" not in family:  # a browser without DejaVu Sans
+        el.set("font-family", f"{family}, sans-serif")
     ident = el.get("id")
     if ident is not None:
         if ident in refs:

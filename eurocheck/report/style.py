@@ -1,9 +1,11 @@
 """One figure style for every report figure, and the number formats of the report.
 
 The figure style is a plain dict of matplotlib rcParams applied with ``rc_context`` so the
-report never changes the caller's global matplotlib state. Text is written as paths
-(``svg.fonttype = 'path'``) so the SVG looks the same without the fonts, and ``svg.hashsalt``
-is fixed so the same figure gives the same SVG bytes.
+report never changes the caller's global matplotlib state. Text is written as SVG text
+(``svg.fonttype = 'none'``) in DejaVu Sans, the report's font: WeasyPrint sets it with the
+same embedded font subset as the body text, and the figures stay a third of the size they are
+with one outline per glyph (which WeasyPrint parsed point by point: a quarter of the render
+time). ``svg.hashsalt`` is fixed so the same figure gives the same SVG bytes.
 """
 
 from __future__ import annotations
@@ -33,7 +35,7 @@ LIMIT_COLOR = "#C0392B"
 ENVELOPE_COLOR = "#000000"
 
 RC_PARAMS: dict[str, Any] = {
-    "svg.fonttype": "path",
+    "svg.fonttype": "none",
     "svg.hashsalt": "eurocheck-report",
     "svg.image_inline": True,
     "font.family": "DejaVu Sans",

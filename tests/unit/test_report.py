@@ -154,7 +154,8 @@ def test_html_is_standalone(report: SimpleNamespace) -> None:
     assert len(ids) == len(set(ids)), "element ids must be unique across the inlined figures"
     refs = set(re.findall(r'(?:href="#|url\(#)([^")]+)', html))
     assert refs <= set(ids)
-    assert "<text" not in html  # svg.fonttype = 'path'
+    # svg.fonttype = 'none': figure text is SVG text in the report's font, with a fallback
+    assert "<text" in html and "font-family=\"'DejaVu Sans', sans-serif\"" in html
 
 
 class _Structure(HTMLParser):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -168,13 +169,16 @@ def test_empty_envelope_model_renders() -> None:
     assert "This model produced no envelope rows." in html
 
 
-def test_figures_are_svg_with_text_as_paths_and_fixed_ids() -> None:
+def test_figures_are_svg_with_text_as_text_and_fixed_ids() -> None:
     """Sketch, modes, then per model: acceleration, deflection, along the deck, enhancement
-    and time histories."""
+    and time histories; the text is SVG text (not one outline per glyph), in DejaVu Sans."""
     res, resp = simple_case()
     a = render_html(res, resp)
     assert a.count('class="fig"') == 7
-    assert "<text" not in a and "font-family" not in a.split("<svg", 1)[1]
+    figs = a.split("<svg", 1)[1]
+    assert "<text" in figs
+    families = set(re.findall(r'font-family="([^"]*)"', figs))
+    assert families == {"'DejaVu Sans', sans-serif"}
 
 
 def test_write_report_ignores_unknown_formats(tmp_path: Path) -> None:
