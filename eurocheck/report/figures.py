@@ -51,7 +51,9 @@ __all__ = [
 ]
 
 _REVERSED = " (reversed)"
-_MAX_HISTORY_POINTS = 3000
+#: Points per time-history line (min/max pairs, so every peak is kept): 600 pairs across a
+#: 174 mm figure is one pair per 0.3 mm, finer than a printed line of 0.6 pt resolves.
+_MAX_HISTORY_POINTS = 1200
 
 
 @dataclass(frozen=True)
@@ -207,6 +209,28 @@ def _merge_glyphs(root: ET.Element) -> None:
             g.append(ET.Element(_PATH, {"d": " ".join(words)}))
 
 
+#: Attributes holding coordinates (SVG user units = pt), rounded to 0.01 pt (3.5 µm).
+_COORD_ATTRS = ("d", "x", "y", "x1", "y1", "x2", "y2", "cx", "cy", "points", "transform")
+_LONG_FLOAT_RE = re.compile(r"(?<![\w.])-?\d+\.\d{3,}(?![\d.eE])")
+
+
+def _short(m: re.Match[str]) -> str:
+    s = f"{float(m.group()):.2f}".rstrip("0").rstrip(".")
+    return "0" if s == "-0" else s
+
+
+def _round_coordinates(root: ET.Element) -> None:
+    """Round the coordinates matplotlib writes with 6 decimals to what a page resolves (0.01
+    pt): a smaller HTML and less for WeasyPrint to parse, the same drawing."""
+    for el in root.iter():
+        if el is root:
+            continue
+        for key in _COORD_ATTRS:
+            v = el.get(key)
+            if v:
+                el.set(key, _LONG_FLOAT_RE.sub(_short, v))
+
+
 def to_svg(fig: Figure, prefix: str) -> str:
     """Return the figure as compact SVG text for inlining, ids made unique with ``prefix``."""
     buf = io.StringIO()
@@ -228,6 +252,7 @@ def to_svg(fig: Figure, prefix: str) -> str:
     root.set("stroke-linejoin", "round")
     root.set("stroke-linecap", "butt")
     _slim(root, refs, prefix)
+    _round_coordinates(root)
     root.set("class", "fig")
     root.set("role", "img")
     # plain tag names and a literal xmlns: independent of ElementTree's process-wide prefix
