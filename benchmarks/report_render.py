@@ -38,22 +38,24 @@ def main() -> None:
 
     stages = ("figures", "html templating", "WeasyPrint layout", "WeasyPrint write")
     runs: list[dict[str, float]] = []
+    cpu: list[dict[str, float]] = []  # process CPU time: less disturbed by a shared machine
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(repeat + 1):
             out = Path(tmp) / f"r{i}"
             out.mkdir()
             # the same steps as write_report(..., ("pdf", "html")), timed one by one
-            t = [time.perf_counter()]
+            t, c = [time.perf_counter()], [time.process_time()]
             ctx = R.build_context(run.results, run.responses)
-            t.append(time.perf_counter())
+            t.append(time.perf_counter()), c.append(time.process_time())
             html = R.html_from_context(ctx)
             (out / "report.html").write_text(html, encoding="utf-8")
-            t.append(time.perf_counter())
+            t.append(time.perf_counter()), c.append(time.process_time())
             doc = R.layout_pdf(html)
-            t.append(time.perf_counter())
+            t.append(time.perf_counter()), c.append(time.process_time())
             R.write_pdf(doc, html, out / "report.pdf", R._date(run.results)[0])
-            t.append(time.perf_counter())
+            t.append(time.perf_counter()), c.append(time.process_time())
             runs.append({s: b - a for s, a, b in zip(stages, t[:-1], t[1:], strict=True)})
+            cpu.append({s: b - a for s, a, b in zip(stages, c[:-1], c[1:], strict=True)})
         from pypdf import PdfReader
 
         pages = len(PdfReader(out / "report.pdf").pages)
@@ -70,9 +72,14 @@ def main() -> None:
     print(
         f"render median of {len(rest)}: {statistics.median(rest):.2f} s (runs: {', '.join(f'{t:.2f}' for t in rest)})  target <= 2 s"
     )
-    print(f"where the render time goes (median of {len(rest)} s):")
+    print(f"where the render time goes (median of {len(rest)}, seconds):   wall    cpu")
     for s in stages:
-        print(f"  {s:<18} {statistics.median(r[s] for r in runs[1:]):6.2f}")
+        w = statistics.median(r[s] for r in runs[1:])
+        print(f"  {s:<44} {w:6.2f} {statistics.median(r[s] for r in cpu[1:]):6.2f}")
+    print(
+        f"  {'total':<44} {statistics.median(rest):6.2f} "
+        f"{statistics.median(sum(r.values()) for r in cpu[1:]):6.2f}"
+    )
     print(f"pages: {pages}")
     print(f"sizes: {sizes}")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
