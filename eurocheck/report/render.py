@@ -12,9 +12,11 @@ writes ``results.json`` and ``envelopes.csv``.
 
 from __future__ import annotations
 
+import base64
 import hashlib
 import math
 import os
+import re
 from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from datetime import UTC, datetime
@@ -960,13 +962,30 @@ def _source_date_epoch(iso: str) -> Iterator[None]:
         os.environ.pop("SOURCE_DATE_EPOCH", None)
 
 
+_FIG_SVG_RE = re.compile(r'<svg aria-label="([^"]*)"[^>]*\bclass="fig".*?</svg>', re.S)
+
+
+def _figure_as_image(m: re.Match[str]) -> str:
+    data = base64.b64encode(m.group(0).encode("utf-8")).decode("ascii")
+    return f'<img class="fig" alt="{m.group(1)}" src="data:image/svg+xml;base64,{data}">'
+
+
+def svg_as_images(html: str) -> str:
+    """The report HTML with each inline figure SVG as an ``<img>`` of the same SVG bytes.
+
+    For WeasyPrint only: it draws both alike, but an inline SVG goes through its pure-Python
+    HTML tokenizer and the CSS cascade node by node, an image through the C XML parser.
+    """
+    return _FIG_SVG_RE.sub(_figure_as_image, html)
+
+
 def layout_pdf(html: str) -> Any:
     """Lay the report HTML out in pages (a WeasyPrint document, not written yet)."""
     try:
         import weasyprint
     except (ImportError, OSError) as exc:  # OSError: Pango/fonts missing on a headless host
         raise ReportError(_no_weasyprint("report.pdf", exc)) from exc
-    return weasyprint.HTML(string=html, base_url=str(templates_dir())).render()
+    return weasyprint.HTML(string=svg_as_images(html), base_url=str(templates_dir())).render()
 
 
 def _drop_first_subsetter(base: type) -> type:
