@@ -12,9 +12,11 @@ writes ``results.json`` and ``envelopes.csv``.
 
 from __future__ import annotations
 
+import base64
 import hashlib
 import math
 import os
+import re
 from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from datetime import UTC, datetime
@@ -936,9 +938,13 @@ def _env() -> Any:
 
 def render_html(results: Results, responses: Sequence[Response]) -> str:
     """The standalone report HTML (CSS and SVG figures inline)."""
+    return html_from_context(build_context(results, responses))
+
+
+def html_from_context(ctx: dict[str, Any]) -> str:
+    """Fill the templates with a :func:`build_context` context (the figures already drawn)."""
     import markupsafe
 
-    ctx = build_context(results, responses)
     css = (templates_dir() / "report.css").read_text(encoding="utf-8")
     ctx["css"] = markupsafe.Markup(css)
     for f in _all_figures(ctx):
@@ -971,15 +977,96 @@ def _source_date_epoch(iso: str) -> Iterator[None]:
         os.environ.pop("SOURCE_DATE_EPOCH", None)
 
 
-def _write_pdf(html: str, path: Path, iso_date: str) -> None:
+_FIG_SVG_RE = re.compile(r'<svg aria-label="([^"]*)"[^>]*\bclass="fig".*?</svg>', re.S)
+
+
+def _figure_as_image(m: re.Match[str]) -> str:
+    data = base64.b64encode(m.group(0).encode("utf-8")).decode("ascii")
+    return f'<img class="fig" alt="{m.group(1)}" src="data:image/svg+xml;base64,{data}">'
+
+
+def svg_as_images(html: str) -> str:
+    """The report HTML with each inline figure SVG as an ``<img>`` of the same SVG bytes.
+
+    For WeasyPrint only: it draws both alike, but an inline SVG goes through its pure-Python
+    HTML tokenizer and the CSS cascade node by node, an image through the C XML parser.
+    """
+    return _FIG_SVG_RE.sub(_figure_as_image, html)
+
+
+def layout_pdf(html: str) -> Any:
+    """Lay the report HTML out in pages (a WeasyPrint document, not written yet)."""
     try:
         import weasyprint
     except (ImportError, OSError) as exc:  # OSError: Pango/fonts missing on a headless host
-        raise ReportError(_no_weasyprint(path.name, exc)) from exc
+        raise ReportError(_no_weasyprint("report.pdf", exc)) from exc
+    return weasyprint.HTML(string=svg_as_images(html), base_url=str(templates_dir())).render()
+
+
+def _drop_first_subsetter(base: type) -> type:
+    """A fontTools ``Subsetter`` that drops the tables it is told to drop before it starts.
+
+    fontTools (4.6x) decompiles GSUB/GPOS/GDEF at the start of every subset, even when they
+    are then dropped, as WeasyPrint asks: for the DejaVu faces of a report that is most of the
+    subsetting time. Dropping them first gives the same font bytes.
+    """
+
+    class Subsetter(base):  # type: ignore[misc, valid-type]
+        def subset(self, font: Any) -> None:
+            o = self.options
+            drop = [  # the tables _prune_pre_subset would drop, decided before any is dropped
+                tag
+                for tag in font.keys()
+                if tag != "GlyphOrder"
+                and (
+                    tag.strip() in o.drop_tables
+                    or (tag.strip() in o.hinting_tables and not o.hinting)
+                    or (tag == "kern" and not o.legacy_kern and "GPOS" in font)
+                )
+            ]
+            for tag in drop:
+                del font[tag]
+            super().subset(font)
+
+    return Subsetter
+
+
+@contextmanager
+def _fast_font_subset() -> Iterator[None]:
+    """While a PDF is written, let WeasyPrint's fontTools subsetting drop tables first.
+
+    Only WeasyPrint's module reference to ``fontTools.subset`` is swapped, and put back
+    afterwards; with HarfBuzz-subset installed WeasyPrint does not use fontTools at all.
+    """
+    try:
+        from types import SimpleNamespace
+
+        from fontTools import subset
+        from weasyprint.pdf import fonts
+    except ImportError:  # pragma: no cover - another WeasyPrint layout: leave it alone
+        yield
+        return
+    if getattr(fonts, "subset", None) is not subset:  # pragma: no cover
+        yield
+        return
+    fonts.subset = SimpleNamespace(  # type: ignore[assignment]
+        Options=subset.Options, Subsetter=_drop_first_subsetter(subset.Subsetter)
+    )
+    try:
+        yield
+    finally:
+        fonts.subset = subset
+
+
+def write_pdf(doc: Any, html: str, path: Path, iso_date: str) -> None:
+    """Write the laid-out document ``doc`` of ``html`` (its hash is the PDF identifier)."""
     ident = hashlib.sha256(html.encode("utf-8")).hexdigest()[:32].encode("ascii")
-    doc = weasyprint.HTML(string=html, base_url=str(templates_dir())).render()
-    with _source_date_epoch(iso_date):
+    with _source_date_epoch(iso_date), _fast_font_subset():
         doc.write_pdf(path, pdf_identifier=ident)
+
+
+def _write_pdf(html: str, path: Path, iso_date: str) -> None:
+    write_pdf(layout_pdf(html), html, path, iso_date)
 
 
 def _no_weasyprint(name: str, exc: BaseException) -> str:
