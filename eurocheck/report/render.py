@@ -237,6 +237,8 @@ def _bridge_rows(results: Results) -> list[dict[str, str]]:
         _kv("continuous deck", "yes" if br.continuous else "no"),
         _kv("fundamental frequency n0", br.n0_hz, "Hz"),
     ]
+    if br.model:  # how the deck was modelled, e.g. simply supported spans hinged at each pier
+        rows.insert(3, _kv("modelled as", br.model))
     if b.get("construction"):
         rows.append(_kv("construction", str(b["construction"])))
     if b.get("track"):
