@@ -63,6 +63,7 @@ import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
+from eurocheck.solvers import _ttbi_kernels as _tk
 from eurocheck.structure.beam import BeamModel
 from eurocheck.track.ballasted import BallastedTrack, build_ballasted_system
 from eurocheck.track.profiles import Profile
@@ -348,6 +349,52 @@ class _ColumnCache:
         self.slot[js] = -1
 
 
+#: Time steps whose wheel data (shape functions, profile) are evaluated at once for the kernels.
+_BLOCK_STEPS = 1024
+
+
+def _use_kernels(method: str, solver: _SymmetricSolver) -> bool:
+    """The fused numba kernels run the Woodbury path on a banded factor when numba is there."""
+    return _tk.HAVE_NUMBA and method == "woodbury" and solver.banded
+
+
+def _march(kernel, n_t: int, wheels_block: Callable, solver, cache: _ColumnCache, node_of,
+           n_wheels: int, head: tuple, tail: tuple, stats: np.ndarray) -> int:  # fmt: skip
+    """Run a fused kernel over steps 1..n_t-1 in blocks of ``_BLOCK_STEPS``, the wheel data of a
+    block evaluated at once, the column cache enlarged when the kernel reports it full.
+    ``head`` are the kernel's arguments after the wheel data and before the factor, ``tail``
+    those after the cache. Returns the columns computed."""
+    nS = solver.chol.shape[1]
+    abT = np.ascontiguousarray(solver.chol.T)
+    perm = np.ascontiguousarray(solver.perm, dtype=np.int64)
+    inv = np.ascontiguousarray(solver.inv, dtype=np.int64)
+    rail = np.ascontiguousarray(cache.rail, dtype=np.int64)
+    pos = np.ascontiguousarray(cache.pos, dtype=np.int64)
+    node = np.ascontiguousarray(node_of, dtype=np.int64)
+    slot = np.full(nS, -1, dtype=np.int64)
+    cap = 4 * n_wheels + 64
+    store = np.empty((cap, rail.size))
+    free = np.arange(cap - 1, -1, -1, dtype=np.int64)
+    stats[2] = cap
+    k = 1
+    while k < n_t:
+        kb, k_end = k, min(n_t, k + _BLOCK_STEPS)
+        blk = wheels_block(kb, k_end)
+        while k < k_end:
+            nfree = int(stats[2])
+            k = kernel(k, k_end, kb, *blk, *head, abT, perm, inv, slot, free, nfree,
+                       store, rail, pos, node, *tail, stats)  # fmt: skip
+            if k < k_end:  # the column cache is full: double it
+                nfree, cap = int(stats[2]), store.shape[0]
+                store = np.concatenate([store, np.empty_like(store)])
+                grown = np.empty(2 * cap, dtype=np.int64)
+                grown[:nfree] = free[:nfree]
+                grown[nfree : nfree + cap] = np.arange(2 * cap - 1, cap - 1, -1)
+                free = grown
+                stats[2] = nfree + cap
+    return int(stats[1])
+
+
 def solve_ttbi(
     bridge: BeamModel,
     train: VehicleTrain,
@@ -495,6 +542,26 @@ def solve_ttbi(
             r, r1, r2 = (np.asarray(q, dtype=float) for q in profile.evaluate(xw))
         return on, dofs, N0, N1, N2, r, r1, r2
 
+    def wheels_block(k0: int, k1: int):
+        """``wheels_at`` of steps k0..k1-1 at once, each array with a leading step axis."""
+        xw = (xf[k0:k1, None] - offs[None, :]).ravel()
+        on = S.rail.on_beam(xw)
+        dofs, N0, N1, N2 = S.rail.shape(xw)
+        N0[~on] = N1[~on] = N2[~on] = 0.0
+        if profile is None:
+            r = r1 = r2 = np.zeros(xw.size)
+        else:
+            r, r1, r2 = (np.asarray(q, dtype=float) for q in profile.evaluate(xw))
+        m = k1 - k0
+        return (
+            on.reshape(m, nw),
+            np.ascontiguousarray(dofs, dtype=np.int64).reshape(m, nw, 4),
+            N0.reshape(m, nw, 4),
+            N1.reshape(m, nw, 4),
+            N2.reshape(m, nw, 4),
+            *(np.ascontiguousarray(q).reshape(m, nw) for q in (r, r1, r2)),
+        )
+
     if contact == "hertz":
         return _hertz_passage(
             _Passage(
@@ -507,6 +574,7 @@ def solve_ttbi(
                 points_m=pts,
                 deck_rows=Pb,
                 wheels_at=wheels_at,
+                wheels_block=wheels_block,
                 gravity_m_s2=gravity_m_s2,
                 method=method,
                 reference_frequencies_hz=freqs,
@@ -708,6 +776,7 @@ class _Passage:
     method: str
     reference_frequencies_hz: tuple[float, float]
     t_wall0: float
+    wheels_block: Callable | None = None
 
 
 def _vehicle_with_wheelsets(
@@ -854,7 +923,29 @@ def _hertz_passage(p: _Passage, hertz: HertzContact, max_iter: int) -> TTBIResul
     record(0, u, acc, kc * delta0)
 
     t_loop0 = time.perf_counter()
-    for k in range(1, n_t):
+    kernel = _use_kernels(p.method, solver) and p.wheels_block is not None
+    if kernel:
+        stats = np.zeros(3, dtype=np.int64)
+
+        def block(k0: int, k1: int):
+            on_b, dofs_b, N0_b, _, _, r_b, _, _ = p.wheels_block(k0, k1)
+            return on_b, dofs_b, N0_b, r_b
+
+        u, vel, acc = u.copy(), vel.copy(), acc.copy()
+        active = active.copy()
+        Pd = p.deck_rows.tocsr()
+        head = (u, vel, acc, active, a0, a1, a2, a3, b2, b3,
+                np.ascontiguousarray(MV), np.ascontiguousarray(CV), fV0,
+                wdof.astype(np.int64), kc, np.ascontiguousarray(AVinv),
+                np.ascontiguousarray(AVinv_w), np.ascontiguousarray(Gvv),
+                MS.indptr, MS.indices, MS.data, CS.indptr, CS.indices, CS.data)  # fmt: skip
+        tail = (Pd.indptr, Pd.indices, Pd.data, body_dofs.astype(np.int64), int(max_iter),
+                disp_h, acc_h, Q_h, body_h, loss_steps, iterations)  # fmt: skip
+        computed = _march(_tk.hertz_march, n_t, block, solver, cache, node_of, nw, head, tail,
+                          stats)  # fmt: skip
+        unsettled = int(stats[0])
+        cache.computed = computed
+    for k in range(1, n_t if not kernel else 1):
         A = a0 * u + a2 * vel + a3 * acc
         B = a1 * u + b2 * vel + b3 * acc
         on, dofs, N0, _, _, r, _, _ = p.wheels_at(k)

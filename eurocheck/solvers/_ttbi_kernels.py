@@ -1,0 +1,550 @@
+"""Fused numba time-march kernels of the TTBI solver (:mod:`eurocheck.solvers.ttbi`).
+
+The kernels run the Woodbury path of ``solve_ttbi`` (rigid contact and Hertz contact) for a block
+of time steps without returning to Python: the constant track–bridge matrix is used through its
+banded Cholesky factor (computed once with LAPACK ``dpbtrf``; here a forward / back substitution
+on the stored band), the entries of ``A_S⁻¹`` between the contact DOFs come from a column cache
+kept in the kernel (a column is computed when a wheel first reaches its rail DOF and freed when
+the train has passed), and the small dense systems (capacitance, contact set) are solved by an
+LU with partial pivoting. The arithmetic is the numpy path's, in another summation order:
+results agree to rounding (tests compare both paths).
+
+A kernel returns the step it stopped at: the end of the block, or an earlier step when the column
+cache is full (the caller enlarges it and calls again from that step). Without numba
+(``EUROCHECK_NO_NUMBA=1`` or the extra ``fast`` not installed) ``HAVE_NUMBA`` is False and the
+solver keeps its numpy loop.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+try:  # numba is the optional extra ``fast``; EUROCHECK_NO_NUMBA=1 forces the fallback
+    if os.environ.get("EUROCHECK_NO_NUMBA", "") not in ("", "0"):
+        raise ImportError("disabled by EUROCHECK_NO_NUMBA")
+    import numba
+
+    HAVE_NUMBA = True
+except ImportError:  # pragma: no cover - exercised where numba is absent
+    numba = None
+    HAVE_NUMBA = False
+
+__all__ = ["HAVE_NUMBA", "hertz_march", "rigid_march"]
+
+
+def _njit(f):
+    return numba.njit(cache=True, fastmath=False)(f) if HAVE_NUMBA else f
+
+
+@_njit
+def _band_solve(abT, perm, inv, b, z, x):
+    """x = A⁻¹ b with ``A[perm][:, perm] = Uᵀ U``, ``abT[j, bw + i - j] = U[i, j]`` (the
+    transposed ``dpbtrf`` upper band). ``z`` is workspace; b, x of length n (x may not be b)."""
+    n, w = abT.shape
+    bw = w - 1
+    j0 = 0
+    while j0 < n and b[perm[j0]] == 0.0:  # leading zeros of b stay zeros of z
+        z[j0] = 0.0
+        j0 += 1
+    for j in range(j0, n):
+        s = b[perm[j]]
+        i0 = j - bw if j - bw > j0 else j0
+        for i in range(i0, j):
+            s -= abT[j, bw + i - j] * z[i]
+        z[j] = s / abT[j, bw]
+    for j in range(n - 1, -1, -1):
+        xj = z[j] / abT[j, bw]
+        z[j] = xj
+        i0 = j - bw if j > bw else 0
+        for i in range(i0, j):
+            z[i] -= abT[j, bw + i - j] * xj
+    for i in range(n):
+        x[i] = z[inv[i]]
+
+
+@_njit
+def _csr_matvec(indptr, indices, data, x, x0, out, o0):
+    """out[o0 + i] += (A x[x0:])_i."""
+    for i in range(indptr.size - 1):
+        s = 0.0
+        for p in range(indptr[i], indptr[i + 1]):
+            s += data[p] * x[x0 + indices[p]]
+        out[o0 + i] += s
+
+
+@_njit
+def _lu_solve(A, b):
+    """Solve the small dense system A x = b (partial pivoting); A and b are overwritten."""
+    m = b.size
+    for c in range(m):
+        p = c
+        big = abs(A[c, c])
+        for i in range(c + 1, m):
+            if abs(A[i, c]) > big:
+                big = abs(A[i, c])
+                p = i
+        if p != c:
+            for j in range(m):
+                t = A[c, j]
+                A[c, j] = A[p, j]
+                A[p, j] = t
+            t = b[c]
+            b[c] = b[p]
+            b[p] = t
+        d = A[c, c]
+        for i in range(c + 1, m):
+            f = A[i, c] / d
+            if f != 0.0:
+                for j in range(c + 1, m):
+                    A[i, j] -= f * A[c, j]
+                b[i] -= f * b[c]
+    for i in range(m - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, m):
+            s -= A[i, j] * b[j]
+        b[i] = s / A[i, i]
+    return b
+
+
+@_njit
+def _fill_columns(dofs, on, slot, free, nfree, store, rail, abT, perm, inv, e, z, x):
+    """Compute the missing cache columns of the rail DOFs under the wheels in contact.
+    Returns (columns computed, free slots left), or (-1, nfree) if the cache is too small."""
+    nw = dofs.shape[0]
+    miss = 0
+    for i in range(nw):  # count distinct missing DOFs (marking them with -2)
+        if on[i]:
+            for c in range(4):
+                j = dofs[i, c]
+                if slot[j] == -1:
+                    slot[j] = -2
+                    miss += 1
+    if miss > nfree:
+        for i in range(nw):
+            if on[i]:
+                for c in range(4):
+                    if slot[dofs[i, c]] == -2:
+                        slot[dofs[i, c]] = -1
+        return -1, nfree
+    for i in range(nw):
+        if on[i]:
+            for c in range(4):
+                j = dofs[i, c]
+                if slot[j] == -2:
+                    nfree -= 1
+                    sl = free[nfree]
+                    e[j] = 1.0
+                    _band_solve(abT, perm, inv, e, z, x)
+                    e[j] = 0.0
+                    for q in range(rail.size):
+                        store[sl, q] = x[rail[q]]
+                    slot[j] = sl
+    return miss, nfree
+
+
+@_njit
+def _drop_columns(dofs, on, slot, free, nfree, node_of, rail):
+    """Free the columns of rail DOFs two nodes or more behind the rearmost wheel in contact."""
+    node_min = -1
+    for i in range(dofs.shape[0]):
+        if on[i]:
+            for c in range(4):
+                nd = node_of[dofs[i, c]]
+                if nd >= 0 and (node_min < 0 or nd < node_min):
+                    node_min = nd
+    node_min -= 2
+    if node_min <= 0:
+        return nfree
+    for q in range(rail.size):
+        j = rail[q]
+        if slot[j] >= 0 and node_of[j] >= 0 and node_of[j] < node_min:
+            free[nfree] = slot[j]
+            nfree += 1
+            slot[j] = -1
+    return nfree
+
+
+@_njit
+def _newmark_rhs(u, vel, acc, a0, a2, a3, a1, b2, b3, A, B):
+    for i in range(u.size):
+        A[i] = a0 * u[i] + a2 * vel[i] + a3 * acc[i]
+        B[i] = a1 * u[i] + b2 * vel[i] + b3 * acc[i]
+
+
+@_njit
+def _dense_matvec(M, x, x0, out, o0, scale):
+    """out[o0 + i] += scale * (M x[x0:x0 + ncol])_i."""
+    for i in range(M.shape[0]):
+        s = 0.0
+        for j in range(M.shape[1]):
+            s += M[i, j] * x[x0 + j]
+        out[o0 + i] += scale * s
+
+
+@_njit
+def _record_deck(k, u, acc, nV, dp, di, dd, body_dofs, disp_h, acc_h, body_h):
+    for p in range(dp.size - 1):
+        s = 0.0
+        t = 0.0
+        for q in range(dp[p], dp[p + 1]):
+            s += dd[q] * u[nV + di[q]]
+            t += dd[q] * acc[nV + di[q]]
+        disp_h[k, p] = s
+        acc_h[k, p] = t
+    for q in range(body_dofs.size):
+        body_h[k, q] = acc[body_dofs[q]]
+
+
+@_njit
+def hertz_march(
+    k0, k1, kb, on_b, dofs_b, N0_b, r_b,
+    u, vel, acc, active,
+    a0, a1, a2, a3, b2, b3,
+    MV, CV, fV0, wdof, kc, AVinv, AVinv_w, Gvv,
+    Mp, Mi, Md, Cp, Ci, Cd,
+    abT, perm, inv,
+    slot, free, nfree_in, store, rail, pos, node_of,
+    dp, di, dd, body_dofs, max_iter,
+    disp_h, acc_h, Q_h, body_h, loss_steps, iterations, stats,
+):  # fmt: skip
+    """Hertz-contact steps k0..k1-1 (the numpy loop of ``_hertz_passage``). Wheel data of
+    step k in row ``k - kb`` of ``on_b`` etc. ``stats``: [unsettled steps, columns computed,
+    free slots]. Returns the step reached."""
+    nV = MV.shape[0]
+    nS = abT.shape[0]
+    n = nV + nS
+    nw = kc.size
+    A = np.empty(n)
+    B = np.empty(n)
+    b = np.empty(n)
+    yS = np.empty(nS)
+    fS = np.zeros(nS)
+    dS = np.empty(nS)
+    e = np.zeros(nS)
+    z = np.empty(nS)
+    xw = np.empty(nS)
+    yV = np.empty(nV)
+    G = np.empty((nw, nw))
+    g = np.empty(nw)
+    delta = np.empty(nw)
+    new = np.empty(nw, dtype=np.bool_)
+    idx = np.empty(nw, dtype=np.int64)
+    Q = np.empty(nw)
+    nfree = nfree_in
+    for k in range(k0, k1):
+        row = k - kb
+        on = on_b[row]
+        dofs = dofs_b[row]
+        N0 = N0_b[row]
+        r = r_b[row]
+        got, nfree = _fill_columns(
+            dofs, on, slot, free, nfree, store, rail, abT, perm, inv, e, z, xw
+        )
+        if got < 0:
+            stats[2] = nfree
+            return k
+        stats[1] += got
+        _newmark_rhs(u, vel, acc, a0, a2, a3, a1, b2, b3, A, B)
+        for i in range(nV):
+            b[i] = fV0[i]
+        for i in range(nV, n):
+            b[i] = 0.0
+        _dense_matvec(MV, A, 0, b, 0, 1.0)
+        _dense_matvec(CV, B, 0, b, 0, 1.0)
+        _csr_matvec(Mp, Mi, Md, A, nV, b, nV)
+        _csr_matvec(Cp, Ci, Cd, B, nV, b, nV)
+        for i in range(nV):
+            yV[i] = 0.0
+        _dense_matvec(AVinv, b, 0, yV, 0, 1.0)
+        _band_solve(abT, perm, inv, b[nV:], z, yS)
+        for i in range(nw):
+            for j in range(nw):
+                G[i, j] = Gvv[i, j]
+        for i in range(nw):
+            if not on[i]:
+                continue
+            for j in range(nw):
+                if not on[j]:
+                    continue
+                s = 0.0
+                for ca in range(4):
+                    st = slot[dofs[i, ca]]
+                    t = 0.0
+                    for cb in range(4):
+                        t += store[st, pos[dofs[j, cb]]] * N0[j, cb]
+                    s += N0[i, ca] * t
+                G[i, j] += s
+        for i in range(nw):
+            s = 0.0
+            for c in range(4):
+                s += N0[i, c] * yS[dofs[i, c]]
+            g[i] = r[i] - (yV[wdof[i]] - s)
+        it = 0
+        na = 0
+        Qa = np.zeros(0)
+        while True:
+            it += 1
+            na = 0
+            for i in range(nw):
+                if active[i]:
+                    idx[na] = i
+                    na += 1
+            if na:
+                Ca = np.empty((na, na))
+                ga = np.empty(na)
+                for p in range(na):
+                    for q in range(na):
+                        Ca[p, q] = G[idx[p], idx[q]]
+                    Ca[p, p] += 1.0 / kc[idx[p]]
+                    ga[p] = g[idx[p]]
+                Qa = _lu_solve(Ca, ga)
+                for i in range(nw):
+                    s = 0.0
+                    for q in range(na):
+                        s += G[i, idx[q]] * Qa[q]
+                    delta[i] = g[i] - s
+            else:
+                Qa = np.zeros(0)
+                for i in range(nw):
+                    delta[i] = g[i]
+            same = True
+            for i in range(nw):
+                new[i] = delta[i] > 0
+                if new[i] != active[i]:
+                    same = False
+            if same:
+                break
+            if it >= max_iter:
+                stats[0] += 1
+                break
+            for i in range(nw):
+                active[i] = new[i]
+        for i in range(nw):
+            Q[i] = 0.0
+        any_on = False
+        for q in range(na):
+            i = idx[q]
+            Q[i] = Qa[q]
+            for p in range(nV):
+                yV[p] += AVinv_w[p, i] * Qa[q]
+            if on[i]:
+                any_on = True
+        if any_on:
+            for q in range(na):
+                i = idx[q]
+                for c in range(4):
+                    fS[dofs[i, c]] -= Qa[q] * N0[i, c]
+            _band_solve(abT, perm, inv, fS, z, dS)
+            for p in range(nS):
+                yS[p] += dS[p]
+            for q in range(na):  # reset the sparse load
+                i = idx[q]
+                for c in range(4):
+                    fS[dofs[i, c]] = 0.0
+        iterations[k] = it
+        for i in range(nw):
+            if not active[i]:
+                loss_steps[i] += 1
+        for p in range(nV):
+            u[p] = yV[p]
+        for p in range(nS):
+            u[nV + p] = yS[p]
+        for p in range(n):
+            vel[p] = a1 * u[p] - B[p]
+            acc[p] = a0 * u[p] - A[p]
+        _record_deck(k, u, acc, nV, dp, di, dd, body_dofs, disp_h, acc_h, body_h)
+        for i in range(nw):
+            Q_h[k, i] = Q[i]
+        if k % 16 == 0:
+            nfree = _drop_columns(dofs, on, slot, free, nfree, node_of, rail)
+    stats[2] = nfree
+    return k1
+
+
+@_njit
+def rigid_march(
+    k0, k1, kb, on_b, dofs_b, N0_b, N1_b, N2_b, r_b, r1_b, r2_b,
+    u, vel, acc,
+    a0, a1, a2, a3, b2, b3, v, grav,
+    MV, CV, fVc, NV, kp, cp, mw, fw, AVinv, AVinvNVt, NVAinvNVt,
+    Mp, Mi, Md, Cp, Ci, Cd,
+    abT, perm, inv,
+    slot, free, nfree_in, store, rail, pos, node_of,
+    dp, di, dd, body_dofs,
+    disp_h, acc_h, Q_h, body_h, stats,
+):  # fmt: skip
+    """Rigid-contact steps k0..k1-1 (the numpy Woodbury loop of ``solve_ttbi``).
+    ``stats``: [unused, columns computed, free slots]. Returns the step reached."""
+    nV = MV.shape[0]
+    nS = abT.shape[0]
+    n = nV + nS
+    nw = kp.size
+    A = np.empty(n)
+    B = np.empty(n)
+    b = np.empty(n)
+    yS = np.empty(nS)
+    bS = np.empty(nS)
+    e = np.zeros(nS)
+    z = np.empty(nS)
+    xw = np.empty(nS)
+    yV = np.empty(nV)
+    gw = np.empty((nw, 4))
+    aw = np.empty(nw)
+    hw = np.empty((nw, 4))
+    act = np.empty(nw, dtype=np.int64)
+    nfree = nfree_in
+    for k in range(k0, k1):
+        row = k - kb
+        on = on_b[row]
+        dofs = dofs_b[row]
+        N0 = N0_b[row]
+        N1 = N1_b[row]
+        N2 = N2_b[row]
+        r = r_b[row]
+        r1 = r1_b[row]
+        r2 = r2_b[row]
+        got, nfree = _fill_columns(
+            dofs, on, slot, free, nfree, store, rail, abT, perm, inv, e, z, xw
+        )
+        if got < 0:
+            stats[2] = nfree
+            return k
+        stats[1] += got
+        _newmark_rhs(u, vel, acc, a0, a2, a3, a1, b2, b3, A, B)
+        # vehicle load f_V (eq. 2.6) and the wheel rows of the effective matrix
+        for p in range(nV):
+            b[p] = fVc[p]
+        for i in range(nw):
+            w = kp[i] * r[i] + cp[i] * v * r1[i]
+            be = 0.0
+            for c in range(4):
+                be += N0[i, c] * B[nV + dofs[i, c]]
+            w -= cp[i] * be
+            for p in range(nV):
+                b[p] += NV[i, p] * w
+        _dense_matvec(MV, A, 0, b, 0, 1.0)
+        _dense_matvec(CV, B, 0, b, 0, 1.0)
+        for p in range(nV, n):
+            b[p] = 0.0
+        _csr_matvec(Mp, Mi, Md, A, nV, b, nV)
+        _csr_matvec(Cp, Ci, Cd, B, nV, b, nV)
+        for i in range(nw):
+            fT = -(mw[i] * grav + fw[i] + mw[i] * v * v * r2[i] + kp[i] * r[i] + cp[i] * v * r1[i])
+            bvw = 0.0
+            for p in range(nV):
+                bvw += NV[i, p] * B[p]
+            s0 = 0.0
+            s1 = 0.0
+            for c in range(4):
+                d = nV + dofs[i, c]
+                s0 += N0[i, c] * A[d]
+                s1 += (cp[i] * N0[i, c] + 2 * mw[i] * v * N1[i, c]) * B[d]
+            coef = mw[i] * s0 + s1 - cp[i] * bvw + fT
+            for c in range(4):
+                b[nV + dofs[i, c]] += N0[i, c] * coef
+            ga = kp[i] + a1 * cp[i] + a0 * mw[i]
+            gb = v * (cp[i] + 2 * a1 * mw[i])
+            gc = mw[i] * v * v
+            aw[i] = -(kp[i] + a1 * cp[i])
+            for c in range(4):
+                gw[i, c] = ga * N0[i, c] + gb * N1[i, c] + gc * N2[i, c]
+                hw[i, c] = aw[i] * N0[i, c] - cp[i] * v * N1[i, c]
+        for p in range(nV):
+            yV[p] = 0.0
+        _dense_matvec(AVinv, b, 0, yV, 0, 1.0)
+        _band_solve(abT, perm, inv, b[nV:], z, yS)
+        na = 0
+        for i in range(nw):
+            if on[i]:
+                act[na] = i
+                na += 1
+        if na:
+            # ZrD[(i, a), j] = Σ_b A_S⁻¹[D_ia, D_jb] N0[j, b]
+            ZrD = np.empty((na, 4, na))
+            for p in range(na):
+                i = act[p]
+                for ca in range(4):
+                    st = slot[dofs[i, ca]]
+                    for q in range(na):
+                        j = act[q]
+                        t = 0.0
+                        for cb in range(4):
+                            t += store[st, pos[dofs[j, cb]]] * N0[j, cb]
+                        ZrD[p, ca, q] = t
+            cap = np.zeros((2 * na, 2 * na))
+            rhs = np.empty(2 * na)
+            for p in range(na):
+                i = act[p]
+                cap[p, p] = 1.0
+                cap[na + p, na + p] = 1.0
+                for q in range(na):
+                    s = 0.0
+                    t = 0.0
+                    for ca in range(4):
+                        s += gw[i, ca] * ZrD[p, ca, q]
+                        t += hw[i, ca] * ZrD[p, ca, q]
+                    cap[p, q] += s
+                    cap[na + p, q] = t
+                    cap[p, na + q] = aw[i] * NVAinvNVt[i, act[q]]
+                s = 0.0
+                for c in range(nV):
+                    s += NV[i, c] * yV[c]
+                s0 = 0.0
+                t = 0.0
+                for ca in range(4):
+                    y = yS[dofs[i, ca]]
+                    s0 += gw[i, ca] * y
+                    t += hw[i, ca] * y
+                rhs[p] = aw[i] * s + s0
+                rhs[na + p] = t
+            sol = _lu_solve(cap, rhs)
+            for p in range(nV):
+                s = 0.0
+                for q in range(na):
+                    s += AVinvNVt[p, act[q]] * sol[na + q]
+                yV[p] -= s
+            for p in range(nS):
+                bS[p] = b[nV + p]
+            for q in range(na):
+                i = act[q]
+                for c in range(4):
+                    bS[dofs[i, c]] -= N0[i, c] * sol[q]
+            _band_solve(abT, perm, inv, bS, z, yS)
+        for p in range(nV):
+            u[p] = yV[p]
+        for p in range(nS):
+            u[nV + p] = yS[p]
+        for p in range(n):
+            vel[p] = a1 * u[p] - B[p]
+            acc[p] = a0 * u[p] - A[p]
+        _record_deck(k, u, acc, nV, dp, di, dd, body_dofs, disp_h, acc_h, body_h)
+        for i in range(nw):
+            s_u = 0.0
+            s_v = 0.0
+            s_a = 0.0
+            s_1u = 0.0
+            s_1v = 0.0
+            s_2u = 0.0
+            for c in range(4):
+                d = nV + dofs[i, c]
+                s_u += N0[i, c] * u[d]
+                s_v += N0[i, c] * vel[d]
+                s_a += N0[i, c] * acc[d]
+                s_1u += N1[i, c] * u[d]
+                s_1v += N1[i, c] * vel[d]
+                s_2u += N2[i, c] * u[d]
+            uw = s_u + r[i]
+            uwd = s_v + v * s_1u + v * r1[i]
+            uwdd = s_a + 2 * v * s_1v + v * v * s_2u + v * v * r2[i]
+            nu = 0.0
+            nv = 0.0
+            for p in range(nV):
+                nu += NV[i, p] * u[p]
+                nv += NV[i, p] * vel[p]
+            Q_h[k, i] = mw[i] * (uwdd + grav) + fw[i] + kp[i] * (uw - nu) + cp[i] * (uwd - nv)
+        if k % 16 == 0 and na:
+            nfree = _drop_columns(dofs, on, slot, free, nfree, node_of, rail)
+    stats[2] = nfree
+    return k1
