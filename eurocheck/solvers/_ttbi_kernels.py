@@ -39,27 +39,32 @@ def _njit(f):
 
 
 @_njit
-def _band_solve(abT, perm, inv, b, z, x):
-    """x = A⁻¹ b with ``A[perm][:, perm] = Uᵀ U``, ``abT[j, bw + i - j] = U[i, j]`` (the
-    transposed ``dpbtrf`` upper band). ``z`` is workspace; b, x of length n (x may not be b)."""
-    n, w = abT.shape
-    bw = w - 1
+def _band_solve(ep, ef, ev, rd, perm, inv, b, z, x):
+    """x = A⁻¹ b with ``A[perm][:, perm] = Uᵀ U`` (the ``dpbtrf`` upper factor) stored by its
+    envelope (skyline): column j of U holds rows ``ef[j]..j-1`` in ``ev[ep[j]:ep[j + 1]]`` (the
+    Cholesky factor has no fill outside the envelope of A, so only zeros of the band are
+    skipped), ``rd = 1 / diag(U)``. ``z`` is workspace; x may not be b."""
+    n = rd.size
+    for j in range(n):
+        z[j] = b[perm[j]]
     j0 = 0
-    while j0 < n and b[perm[j0]] == 0.0:  # leading zeros of b stay zeros of z
-        z[j0] = 0.0
+    while j0 < n and z[j0] == 0.0:  # leading zeros of b stay zeros of Uᵀ⁻¹ b
         j0 += 1
-    for j in range(j0, n):
-        s = b[perm[j]]
-        i0 = j - bw if j - bw > j0 else j0
+    for j in range(j0, n):  # Uᵀ z = b
+        s = z[j]
+        i0 = ef[j] if ef[j] > j0 else j0
+        p = ep[j] + i0 - ef[j]
         for i in range(i0, j):
-            s -= abT[j, bw + i - j] * z[i]
-        z[j] = s / abT[j, bw]
-    for j in range(n - 1, -1, -1):
-        xj = z[j] / abT[j, bw]
+            s -= ev[p] * z[i]
+            p += 1
+        z[j] = s * rd[j]
+    for j in range(n - 1, -1, -1):  # U x = z, by columns of U
+        xj = z[j] * rd[j]
         z[j] = xj
-        i0 = j - bw if j > bw else 0
-        for i in range(i0, j):
-            z[i] -= abT[j, bw + i - j] * xj
+        p = ep[j]
+        for i in range(ef[j], j):
+            z[i] -= ev[p] * xj
+            p += 1
     for i in range(n):
         x[i] = z[inv[i]]
 
@@ -109,7 +114,7 @@ def _lu_solve(A, b):
 
 
 @_njit
-def _fill_columns(dofs, on, slot, free, nfree, store, rail, abT, perm, inv, e, z, x):
+def _fill_columns(dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, perm, inv, e, z, x):
     """Compute the missing cache columns of the rail DOFs under the wheels in contact.
     Returns (columns computed, free slots left), or (-1, nfree) if the cache is too small."""
     nw = dofs.shape[0]
@@ -136,7 +141,7 @@ def _fill_columns(dofs, on, slot, free, nfree, store, rail, abT, perm, inv, e, z
                     nfree -= 1
                     sl = free[nfree]
                     e[j] = 1.0
-                    _band_solve(abT, perm, inv, e, z, x)
+                    _band_solve(ep, ef, ev, rd, perm, inv, e, z, x)
                     e[j] = 0.0
                     for q in range(rail.size):
                         store[sl, q] = x[rail[q]]
@@ -164,6 +169,36 @@ def _drop_columns(dofs, on, slot, free, nfree, node_of, rail):
             nfree += 1
             slot[j] = -1
     return nfree
+
+
+@_njit
+def _update_pairs(dofs, on, prev_dofs, prev_on, slot, pos, store, Bp):
+    """Pair blocks ``Bp[i, j] = A_S⁻¹[D_i, D_j]`` (4 × 4) between the wheels in contact, read
+    from the column cache only for wheels that moved to another element (or came on): the
+    cache rows are long, so reading all pairs every step would miss the CPU caches."""
+    nw = dofs.shape[0]
+    for i in range(nw):
+        if not on[i]:
+            prev_on[i] = False
+            continue
+        changed = not prev_on[i]
+        for c in range(4):
+            if dofs[i, c] != prev_dofs[i, c]:
+                changed = True
+        if not changed:
+            continue
+        for j in range(nw):
+            if not on[j]:
+                continue
+            for a in range(4):
+                st = slot[dofs[i, a]]
+                for b in range(4):
+                    val = store[st, pos[dofs[j, b]]]
+                    Bp[i, j, a, b] = val
+                    Bp[j, i, b, a] = val
+        for c in range(4):
+            prev_dofs[i, c] = dofs[i, c]
+        prev_on[i] = True
 
 
 @_njit
@@ -204,8 +239,9 @@ def hertz_march(
     a0, a1, a2, a3, b2, b3,
     MV, CV, fV0, wdof, kc, AVinv, AVinv_w, Gvv,
     Mp, Mi, Md, Cp, Ci, Cd,
-    abT, perm, inv,
+    ep, ef, ev, rd, perm, inv,
     slot, free, nfree_in, store, rail, pos, node_of,
+    Bp, prev_dofs, prev_on,
     dp, di, dd, body_dofs, max_iter,
     disp_h, acc_h, Q_h, body_h, loss_steps, iterations, stats,
 ):  # fmt: skip
@@ -213,7 +249,7 @@ def hertz_march(
     step k in row ``k - kb`` of ``on_b`` etc. ``stats``: [unsettled steps, columns computed,
     free slots]. Returns the step reached."""
     nV = MV.shape[0]
-    nS = abT.shape[0]
+    nS = rd.size
     n = nV + nS
     nw = kc.size
     A = np.empty(n)
@@ -240,12 +276,13 @@ def hertz_march(
         N0 = N0_b[row]
         r = r_b[row]
         got, nfree = _fill_columns(
-            dofs, on, slot, free, nfree, store, rail, abT, perm, inv, e, z, xw
+            dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, perm, inv, e, z, xw
         )
         if got < 0:
             stats[2] = nfree
             return k
         stats[1] += got
+        _update_pairs(dofs, on, prev_dofs, prev_on, slot, pos, store, Bp)
         _newmark_rhs(u, vel, acc, a0, a2, a3, a1, b2, b3, A, B)
         for i in range(nV):
             b[i] = fV0[i]
@@ -258,7 +295,7 @@ def hertz_march(
         for i in range(nV):
             yV[i] = 0.0
         _dense_matvec(AVinv, b, 0, yV, 0, 1.0)
-        _band_solve(abT, perm, inv, b[nV:], z, yS)
+        _band_solve(ep, ef, ev, rd, perm, inv, b[nV:], z, yS)
         for i in range(nw):
             for j in range(nw):
                 G[i, j] = Gvv[i, j]
@@ -270,10 +307,9 @@ def hertz_march(
                     continue
                 s = 0.0
                 for ca in range(4):
-                    st = slot[dofs[i, ca]]
                     t = 0.0
                     for cb in range(4):
-                        t += store[st, pos[dofs[j, cb]]] * N0[j, cb]
+                        t += Bp[i, j, ca, cb] * N0[j, cb]
                     s += N0[i, ca] * t
                 G[i, j] += s
         for i in range(nw):
@@ -336,7 +372,7 @@ def hertz_march(
                 i = idx[q]
                 for c in range(4):
                     fS[dofs[i, c]] -= Qa[q] * N0[i, c]
-            _band_solve(abT, perm, inv, fS, z, dS)
+            _band_solve(ep, ef, ev, rd, perm, inv, fS, z, dS)
             for p in range(nS):
                 yS[p] += dS[p]
             for q in range(na):  # reset the sparse load
@@ -370,15 +406,16 @@ def rigid_march(
     a0, a1, a2, a3, b2, b3, v, grav,
     MV, CV, fVc, NV, kp, cp, mw, fw, AVinv, AVinvNVt, NVAinvNVt,
     Mp, Mi, Md, Cp, Ci, Cd,
-    abT, perm, inv,
+    ep, ef, ev, rd, perm, inv,
     slot, free, nfree_in, store, rail, pos, node_of,
+    Bp, prev_dofs, prev_on,
     dp, di, dd, body_dofs,
     disp_h, acc_h, Q_h, body_h, stats,
 ):  # fmt: skip
     """Rigid-contact steps k0..k1-1 (the numpy Woodbury loop of ``solve_ttbi``).
     ``stats``: [unused, columns computed, free slots]. Returns the step reached."""
     nV = MV.shape[0]
-    nS = abT.shape[0]
+    nS = rd.size
     n = nV + nS
     nw = kp.size
     A = np.empty(n)
@@ -406,12 +443,13 @@ def rigid_march(
         r1 = r1_b[row]
         r2 = r2_b[row]
         got, nfree = _fill_columns(
-            dofs, on, slot, free, nfree, store, rail, abT, perm, inv, e, z, xw
+            dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, perm, inv, e, z, xw
         )
         if got < 0:
             stats[2] = nfree
             return k
         stats[1] += got
+        _update_pairs(dofs, on, prev_dofs, prev_on, slot, pos, store, Bp)
         _newmark_rhs(u, vel, acc, a0, a2, a3, a1, b2, b3, A, B)
         # vehicle load f_V (eq. 2.6) and the wheel rows of the effective matrix
         for p in range(nV):
@@ -454,7 +492,7 @@ def rigid_march(
         for p in range(nV):
             yV[p] = 0.0
         _dense_matvec(AVinv, b, 0, yV, 0, 1.0)
-        _band_solve(abT, perm, inv, b[nV:], z, yS)
+        _band_solve(ep, ef, ev, rd, perm, inv, b[nV:], z, yS)
         na = 0
         for i in range(nw):
             if on[i]:
@@ -466,12 +504,11 @@ def rigid_march(
             for p in range(na):
                 i = act[p]
                 for ca in range(4):
-                    st = slot[dofs[i, ca]]
                     for q in range(na):
                         j = act[q]
                         t = 0.0
                         for cb in range(4):
-                            t += store[st, pos[dofs[j, cb]]] * N0[j, cb]
+                            t += Bp[i, j, ca, cb] * N0[j, cb]
                         ZrD[p, ca, q] = t
             cap = np.zeros((2 * na, 2 * na))
             rhs = np.empty(2 * na)
@@ -511,7 +548,7 @@ def rigid_march(
                 i = act[q]
                 for c in range(4):
                     bS[dofs[i, c]] -= N0[i, c] * sol[q]
-            _band_solve(abT, perm, inv, bS, z, yS)
+            _band_solve(ep, ef, ev, rd, perm, inv, bS, z, yS)
         for p in range(nV):
             u[p] = yV[p]
         for p in range(nS):

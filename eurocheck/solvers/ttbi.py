@@ -284,6 +284,9 @@ class _SymmetricSolver:
         self.perm = reverse_cuthill_mckee(A.tocsr(), symmetric_mode=True)
         Ap = A[self.perm][:, self.perm].tocoo()
         bw = int(np.abs(Ap.row - Ap.col).max()) if Ap.nnz else 0
+        # first row of every column's envelope (upper triangle of the reordered matrix)
+        self.first = np.arange(n)
+        np.minimum.at(self.first, Ap.col, Ap.row)
         self.banded = False
         if bw <= self.MAX_BANDWIDTH:
             ab = np.zeros((bw + 1, n))
@@ -298,6 +301,20 @@ class _SymmetricSolver:
         if not self.banded:
             self.lu = spla.splu(A.tocsc(), permc_spec="COLAMD")
         self.bandwidth = bw
+
+    def envelope(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The banded factor U by its envelope (the numba kernels' storage): column j holds
+        rows ``first[j]..j-1`` in ``val[ptr[j]:ptr[j + 1]]``; ``rdiag = 1 / diag(U)``. The first
+        row is that of the reordered matrix (no fill outside the envelope)."""
+        bw, n = self.bandwidth, self.chol.shape[1]
+        first = self.first
+        lens = np.arange(n) - first
+        ptr = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(lens, out=ptr[1:])
+        cols = np.repeat(np.arange(n), lens)
+        rows = np.arange(ptr[-1]) - np.repeat(ptr[:-1], lens) + np.repeat(first, lens)
+        val = np.ascontiguousarray(self.chol[bw + rows - cols, cols])
+        return ptr, first.astype(np.int64), val, 1.0 / self.chol[bw]
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         if not self.banded:
@@ -365,7 +382,7 @@ def _march(kernel, n_t: int, wheels_block: Callable, solver, cache: _ColumnCache
     ``head`` are the kernel's arguments after the wheel data and before the factor, ``tail``
     those after the cache. Returns the columns computed."""
     nS = solver.chol.shape[1]
-    abT = np.ascontiguousarray(solver.chol.T)
+    ep, ef, ev, rd = solver.envelope()
     perm = np.ascontiguousarray(solver.perm, dtype=np.int64)
     inv = np.ascontiguousarray(solver.inv, dtype=np.int64)
     rail = np.ascontiguousarray(cache.rail, dtype=np.int64)
@@ -376,15 +393,20 @@ def _march(kernel, n_t: int, wheels_block: Callable, solver, cache: _ColumnCache
     store = np.empty((cap, rail.size))
     free = np.arange(cap - 1, -1, -1, dtype=np.int64)
     stats[2] = cap
+    pairs = (
+        np.zeros((n_wheels, n_wheels, 4, 4)),
+        np.full((n_wheels, 4), -1, dtype=np.int64),
+        np.zeros(n_wheels, dtype=np.bool_),
+    )
     k = 1
     while k < n_t:
         kb, k_end = k, min(n_t, k + _BLOCK_STEPS)
         blk = wheels_block(kb, k_end)
         while k < k_end:
             nfree = int(stats[2])
-            k = kernel(k, k_end, kb, *blk, *head, abT, perm, inv, slot, free, nfree,
-                       store, rail, pos, node, *tail, stats)  # fmt: skip
-            if k < k_end:  # the column cache is full: double it
+            k = kernel(k, k_end, kb, *blk, *head, ep, ef, ev, rd, perm, inv, slot, free, nfree,
+                       store, rail, pos, node, *pairs, *tail, stats)  # fmt: skip
+            if k < k_end:  # the column cache is full: double it (the pair blocks stay valid)
                 nfree, cap = int(stats[2]), store.shape[0]
                 store = np.concatenate([store, np.empty_like(store)])
                 grown = np.empty(2 * cap, dtype=np.int64)
