@@ -679,7 +679,24 @@ def solve_ttbi(
     record(0, u, vel, acc, dofs, N0, N1, N2, r, r1, r2)
 
     t_loop0 = time.perf_counter()
-    for k in range(1, n_t):
+    kernel = _use_kernels(method, solver)
+    if kernel:
+        stats = np.zeros(3, dtype=np.int64)
+        u, vel, acc = u.copy(), vel.copy(), acc.copy()
+        c = np.ascontiguousarray
+        head = (u, vel, acc, a0, a1, a2, a3, b2, b3, v, float(gravity_m_s2),
+                c(MV, dtype=float).reshape(nV, nV), c(CV, dtype=float).reshape(nV, nV),
+                c(fV_const, dtype=float), c(NV, dtype=float).reshape(nw, nV), c(kp, dtype=float),
+                c(cp, dtype=float), c(mw, dtype=float), c(fw, dtype=float),
+                c(AVinv).reshape(nV, nV), c(AVinvNVt).reshape(nV, nw),
+                c(NVAinvNVt).reshape(nw, nw),
+                MS.indptr, MS.indices, MS.data, CS.indptr, CS.indices, CS.data)  # fmt: skip
+        Pd = Pb.tocsr()
+        tail = (Pd.indptr, Pd.indices, Pd.data, body_dofs.astype(np.int64),
+                disp_h, acc_h, Q_h, body_h)  # fmt: skip
+        cache.computed = _march(_tk.rigid_march, n_t, wheels_block, solver, cache, node_of, nw,
+                                head, tail, stats)  # fmt: skip
+    for k in range(1, n_t if not kernel else 1):
         A = a0 * u + a2 * vel + a3 * acc
         B = a1 * u + b2 * vel + b3 * acc
         on, dofs, N0, N1, N2, r, r1, r2 = wheels_at(k)
