@@ -1,0 +1,237 @@
+"""Benchmark of the train–track–bridge interaction solver (``eurocheck.solvers.ttbi``).
+
+Run::
+
+    OPENBLAS_NUM_THREADS=1 python benchmarks/ttbi.py [--repeat 3] [--quick] [--no-growth]
+
+Cases (dt = 1 ms):
+
+* ``ttb2d-manchester``: the TTB-2D validation case (tests/validation/test_ttbi_ttb2d.py):
+  Manchester benchmark vehicle at 200 km/h over the 50.1 m bridge (E 35e9 Pa, I 51.3 m⁴,
+  69 000 kg/m, 1 % Rayleigh, 0.3 m elements) on the Zhai (2004) ballasted track, rigid contact.
+* ``ave-s103-8car``: eight coupled AVE S103 coaches at 285 km/h on the same bridge and track,
+  rigid contact (TTB-2D under GNU Octave: 618 s on this machine). Coach values (brief): body
+  47 800 kg and 1.958e6 kg·m², bogie centres 17.375 m, bogies 3500 kg and 1715 kg·m², axle base
+  2.5 m, wheelsets 1800 kg, primary 2.4e6 N/m and 2e4 N·s/m per axle, secondary 7.0e5 N/m and
+  4e4 N·s/m per bogie; the two middle coaches 41 200 kg, 1.688e6 kg·m², bogies 1372 kg·m².
+  Assumption: 2.15 m of body beyond the outer wheelsets (a 24.175 m coach).
+* ``hslm-a1-slab-hertz``: HSLM-A1 (all vehicles) at 300 km/h over a 20 m simply supported
+  bridge (EI 1.6211e10 N·m², 10 t/m, 1 %) on ``SlabTrack.paper_v()``, Hertz contact.
+
+Every case runs in a fresh subprocess (so the peak resident set size is the case's own): one
+warm-up call (it loads the numba kernels from their cache, or compiles them on a fresh
+install; reported as "first"), then the median of ``--repeat`` runs. The growth tables show the
+wall time against the number of coaches, the modelled track length and the time step.
+``--quick``: shortened passages, one run each, in this process (RSS is then the process's
+peak so far), reduced growth tables: the smoke test.
+
+Thread limit: the solver's step loop is a numba kernel without BLAS calls; the set-up still uses
+BLAS, so set ``OPENBLAS_NUM_THREADS=1`` on a shared machine (tiny BLAS calls fight for cores).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _ave_s103(middle: bool = False):
+    from eurocheck.trains.vehicles import BogieVehicle
+
+    return BogieVehicle(
+        body_mass_kg=41200.0 if middle else 47800.0,
+        body_pitch_inertia_kgm2=1.688e6 if middle else 1.958e6,
+        bogie_spacing_m=17.375,
+        bogie_mass_kg=3500.0,
+        bogie_pitch_inertia_kgm2=1372.0 if middle else 1715.0,
+        axle_base_m=2.5,
+        wheelset_mass_kg=1800.0,
+        primary_stiffness_n_m=2.4e6,
+        primary_damping_ns_m=2e4,
+        secondary_stiffness_n_m=7.0e5,
+        secondary_damping_ns_m=4e4,
+        front_overhang_m=2.15,
+        rear_overhang_m=2.15,
+        name="AVE S103 coach (middle)" if middle else "AVE S103 coach",
+    )
+
+
+def _ave_train(n_cars: int):
+    from eurocheck.trains.vehicles import VehicleTrain
+
+    mid = {n_cars // 2 - 1, n_cars // 2} if n_cars >= 4 else set()
+    return VehicleTrain.coupled([_ave_s103(i in mid) for i in range(n_cars)], f"AVE S103 x{n_cars}")
+
+
+def _ttb2d_bridge():
+    from eurocheck.structure import Support, build_beam
+
+    return build_beam(
+        [50.1], [35e9 * 51.3], [69000.0], [Support.pinned(), Support.pinned()], element_length_m=0.3
+    )
+
+
+def run_case(name: str, quick: bool, **kw):
+    """One passage of a named case; ``kw`` varies it (n_cars, approach_m, dt_s)."""
+    from eurocheck.solvers.ttbi import solve_ttbi
+    from eurocheck.track import BallastedTrack, SlabTrack
+    from eurocheck.trains.vehicles import BogieVehicle, VehicleTrain
+
+    dt = kw.get("dt_s", 1e-3)
+    if name == "ttb2d-manchester":
+        approach = kw.get("approach_m", 51.6)
+        return solve_ttbi(
+            _ttb2d_bridge(),
+            VehicleTrain.single(BogieVehicle.manchester_benchmark()),
+            200 / 3.6,
+            bridge_damping_ratio=0.01,
+            dt_s=dt,
+            track=BallastedTrack.zhai_2004(),
+            x_start_m=-24.0,
+            x_end_m=0.0 if quick else 108.0,
+            track_before_m=approach,
+            track_after_m=63.9,
+            points_m=[25.05],
+        )
+    if name == "ave-s103-8car":
+        train = _ave_train(kw.get("n_cars", 8))
+        return solve_ttbi(
+            _ttb2d_bridge(),
+            train,
+            285 / 3.6,
+            bridge_damping_ratio=0.01,
+            dt_s=dt,
+            track=BallastedTrack.zhai_2004(),
+            x_end_m=0.0 if quick else None,
+        )
+    if name == "hslm-a1-slab-hertz":
+        from eurocheck.checks import load_ruleset
+        from eurocheck.structure import Support, build_beam
+        from eurocheck.trains.vehicles import hslm_a_vehicles
+
+        bridge = build_beam([20.0], [1.6211e10], [10000.0], [Support.pinned(), Support.pinned()])
+        return solve_ttbi(
+            bridge,
+            hslm_a_vehicles("A1", load_ruleset()),
+            300 / 3.6,
+            bridge_damping_ratio=0.01,
+            dt_s=dt,
+            track=SlabTrack.paper_v(),
+            contact="hertz",
+            x_end_m=-20.0 if quick else None,
+        )
+    raise ValueError(name)
+
+
+def child(name: str, repeat: int, quick: bool, kw: dict) -> None:
+    """Run a case in this (fresh) process and print one JSON line."""
+    t0 = time.perf_counter()
+    res = run_case(name, quick, **kw)
+    first = time.perf_counter() - t0
+    walls = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        res = run_case(name, quick, **kw)
+        walls.append(time.perf_counter() - t0)
+    info = res.info
+    print(
+        json.dumps(
+            {
+                "first_s": first,
+                "wall_s": statistics.median(walls),
+                "loop_s": info["loop_s"],
+                "n_dofs": info["n_dofs"],
+                "n_wheels": info["n_wheels"],
+                "n_steps": info["n_steps"],
+                "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                "columns": info["columns_computed"],
+            }
+        )
+    )
+
+
+def measure(name: str, repeat: int, quick: bool, **kw) -> dict:
+    if quick:  # in this process: one import and kernel load for the whole table
+        t0 = time.perf_counter()
+        res = run_case(name, quick, **kw)
+        wall = time.perf_counter() - t0
+        i = res.info
+        rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        return {"first_s": wall, "wall_s": wall, "loop_s": i["loop_s"], "n_dofs": i["n_dofs"],
+                "n_wheels": i["n_wheels"], "n_steps": i["n_steps"], "rss_mb": rss,
+                "columns": i["columns_computed"]}  # fmt: skip
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
+    env.setdefault("OPENBLAS_NUM_THREADS", "1")
+    args = [sys.executable, __file__, "--child", name, "--repeat", str(repeat)]
+    args += ["--kw", json.dumps(kw)] + (["--quick"] if quick else [])
+    proc = subprocess.run(args, capture_output=True, text=True, env=env, cwd=ROOT, check=False)
+    if proc.returncode != 0:
+        raise RuntimeError(proc.stdout + proc.stderr)
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--no-growth", action="store_true")
+    ap.add_argument("--child", default=None, help=argparse.SUPPRESS)
+    ap.add_argument("--kw", default="{}", help=argparse.SUPPRESS)
+    a = ap.parse_args()
+    if a.child:
+        child(a.child, a.repeat, a.quick, json.loads(a.kw))
+        return
+    repeat = 1 if a.quick else a.repeat
+    from eurocheck.solvers import _ttbi_kernels
+
+    print(
+        f"TTBI benchmark: median of {repeat}, numba kernels "
+        f"{'on' if _ttbi_kernels.HAVE_NUMBA else 'off'}, "
+        f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', '1 (child)')}"
+        + (" [quick: shortened passages]" if a.quick else "")
+    )
+    head = (
+        f"{'case':<22} {'DOFs':>6} {'wheels':>6} {'steps':>6} {'first s':>8} {'wall s':>8} "
+        f"{'ms/step':>8} {'RSS MB':>7}"
+    )
+
+    def row(label: str, m: dict) -> str:
+        return (
+            f"{label:<22} {m['n_dofs']:>6} {m['n_wheels']:>6} {m['n_steps']:>6} "
+            f"{m['first_s']:>8.2f} {m['wall_s']:>8.2f} {1e3 * m['wall_s'] / m['n_steps']:>8.3f} "
+            f"{m['rss_mb']:>7.0f}"
+        )
+
+    print(head)
+    cases = ["ttb2d-manchester"] if a.quick else [
+        "ttb2d-manchester", "ave-s103-8car", "hslm-a1-slab-hertz"
+    ]  # fmt: skip
+    for name in cases:
+        print(row(name, measure(name, repeat, a.quick)), flush=True)
+    if a.no_growth:
+        return
+    print("\ngrowth (wall time against problem size)")
+    print(head)
+    cars = [1, 2] if a.quick else [1, 2, 4, 8]
+    for n in cars:
+        print(row(f"AVE x{n} cars", measure("ave-s103-8car", repeat, a.quick, n_cars=n)), flush=True)
+    for ap_m in [50.0, 100.0] if a.quick else [50.0, 100.0, 200.0, 400.0]:
+        m = measure("ttb2d-manchester", repeat, a.quick, approach_m=ap_m)
+        print(row(f"Manchester track+{ap_m:.0f}m", m), flush=True)
+    for dt in [2e-3, 1e-3] if a.quick else [2e-3, 1e-3, 5e-4, 2.5e-4]:
+        m = measure("ttb2d-manchester", repeat, a.quick, dt_s=dt)
+        print(row(f"Manchester dt {dt * 1e3:g} ms", m), flush=True)
+
+
+if __name__ == "__main__":
+    main()
