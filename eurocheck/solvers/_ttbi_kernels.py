@@ -39,34 +39,33 @@ def _njit(f):
 
 
 @_njit
-def _band_solve(ep, ef, ev, rd, perm, inv, b, z, x):
-    """x = A⁻¹ b with ``A[perm][:, perm] = Uᵀ U`` (the ``dpbtrf`` upper factor) stored by its
-    envelope (skyline): column j of U holds rows ``ef[j]..j-1`` in ``ev[ep[j]:ep[j + 1]]`` (the
-    Cholesky factor has no fill outside the envelope of A, so only zeros of the band are
-    skipped), ``rd = 1 / diag(U)``. ``z`` is workspace; x may not be b."""
+def _band_solve(ep, ef, ev, rd, b, x):
+    """x = A⁻¹ b for ``A = Uᵀ U`` (the ``dpbtrf`` upper factor of the reordered track–bridge
+    matrix; the kernels work in the reordered DOF numbering) stored by its envelope (skyline):
+    column j of U holds rows ``ef[j]..j-1`` in ``ev[ep[j]:ep[j + 1]]`` (the Cholesky factor has
+    no fill outside the envelope of A, so only zeros of the band are skipped), ``rd = 1 /
+    diag(U)``. x may not be b."""
     n = rd.size
+    j0 = n
     for j in range(n):
-        z[j] = b[perm[j]]
-    j0 = 0
-    while j0 < n and z[j0] == 0.0:  # leading zeros of b stay zeros of Uᵀ⁻¹ b
-        j0 += 1
-    for j in range(j0, n):  # Uᵀ z = b
-        s = z[j]
+        x[j] = b[j]
+        if j0 == n and b[j] != 0.0:
+            j0 = j
+    for j in range(j0, n):  # Uᵀ z = b (leading zeros of b stay zeros)
+        s = x[j]
         i0 = ef[j] if ef[j] > j0 else j0
         p = ep[j] + i0 - ef[j]
         for i in range(i0, j):
-            s -= ev[p] * z[i]
+            s -= ev[p] * x[i]
             p += 1
-        z[j] = s * rd[j]
+        x[j] = s * rd[j]
     for j in range(n - 1, -1, -1):  # U x = z, by columns of U
-        xj = z[j] * rd[j]
-        z[j] = xj
+        xj = x[j] * rd[j]
+        x[j] = xj
         p = ep[j]
         for i in range(ef[j], j):
-            z[i] -= ev[p] * xj
+            x[i] -= ev[p] * xj
             p += 1
-    for i in range(n):
-        x[i] = z[inv[i]]
 
 
 @_njit
@@ -114,7 +113,7 @@ def _lu_solve(A, b):
 
 
 @_njit
-def _fill_columns(dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, perm, inv, e, z, x):
+def _fill_columns(dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, e, z, x):
     """Compute the missing cache columns of the rail DOFs under the wheels in contact.
     Returns (columns computed, free slots left), or (-1, nfree) if the cache is too small."""
     nw = dofs.shape[0]
@@ -141,7 +140,7 @@ def _fill_columns(dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, perm
                     nfree -= 1
                     sl = free[nfree]
                     e[j] = 1.0
-                    _band_solve(ep, ef, ev, rd, perm, inv, e, z, x)
+                    _band_solve(ep, ef, ev, rd, e, x)
                     e[j] = 0.0
                     for q in range(rail.size):
                         store[sl, q] = x[rail[q]]
@@ -239,7 +238,7 @@ def hertz_march(
     a0, a1, a2, a3, b2, b3,
     MV, CV, fV0, wdof, kc, AVinv, AVinv_w, Gvv,
     Mp, Mi, Md, Cp, Ci, Cd,
-    ep, ef, ev, rd, perm, inv,
+    ep, ef, ev, rd,
     slot, free, nfree_in, store, rail, pos, node_of,
     Bp, prev_dofs, prev_on,
     dp, di, dd, body_dofs, max_iter,
@@ -276,7 +275,7 @@ def hertz_march(
         N0 = N0_b[row]
         r = r_b[row]
         got, nfree = _fill_columns(
-            dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, perm, inv, e, z, xw
+            dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, e, z, xw
         )
         if got < 0:
             stats[2] = nfree
@@ -295,7 +294,7 @@ def hertz_march(
         for i in range(nV):
             yV[i] = 0.0
         _dense_matvec(AVinv, b, 0, yV, 0, 1.0)
-        _band_solve(ep, ef, ev, rd, perm, inv, b[nV:], z, yS)
+        _band_solve(ep, ef, ev, rd, b[nV:], yS)
         for i in range(nw):
             for j in range(nw):
                 G[i, j] = Gvv[i, j]
@@ -372,7 +371,7 @@ def hertz_march(
                 i = idx[q]
                 for c in range(4):
                     fS[dofs[i, c]] -= Qa[q] * N0[i, c]
-            _band_solve(ep, ef, ev, rd, perm, inv, fS, z, dS)
+            _band_solve(ep, ef, ev, rd, fS, dS)
             for p in range(nS):
                 yS[p] += dS[p]
             for q in range(na):  # reset the sparse load
@@ -406,7 +405,7 @@ def rigid_march(
     a0, a1, a2, a3, b2, b3, v, grav,
     MV, CV, fVc, NV, kp, cp, mw, fw, AVinv, AVinvNVt, NVAinvNVt,
     Mp, Mi, Md, Cp, Ci, Cd,
-    ep, ef, ev, rd, perm, inv,
+    ep, ef, ev, rd,
     slot, free, nfree_in, store, rail, pos, node_of,
     Bp, prev_dofs, prev_on,
     dp, di, dd, body_dofs,
@@ -443,7 +442,7 @@ def rigid_march(
         r1 = r1_b[row]
         r2 = r2_b[row]
         got, nfree = _fill_columns(
-            dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, perm, inv, e, z, xw
+            dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, e, z, xw
         )
         if got < 0:
             stats[2] = nfree
@@ -492,7 +491,7 @@ def rigid_march(
         for p in range(nV):
             yV[p] = 0.0
         _dense_matvec(AVinv, b, 0, yV, 0, 1.0)
-        _band_solve(ep, ef, ev, rd, perm, inv, b[nV:], z, yS)
+        _band_solve(ep, ef, ev, rd, b[nV:], yS)
         na = 0
         for i in range(nw):
             if on[i]:
@@ -548,7 +547,7 @@ def rigid_march(
                 i = act[q]
                 for c in range(4):
                     bS[dofs[i, c]] -= N0[i, c] * sol[q]
-            _band_solve(ep, ef, ev, rd, perm, inv, bS, z, yS)
+            _band_solve(ep, ef, ev, rd, bS, yS)
         for p in range(nV):
             u[p] = yV[p]
         for p in range(nS):

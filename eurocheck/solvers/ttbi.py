@@ -375,19 +375,33 @@ def _use_kernels(method: str, solver: _SymmetricSolver) -> bool:
     return _tk.HAVE_NUMBA and method == "woodbury" and solver.banded
 
 
+def _reordered(solver: _SymmetricSolver, nV: int, vecs, mats):
+    """The state vectors (track–bridge part after ``nV``) and the track–bridge matrices (CSR;
+    columns only for a non-square one) in the reordered DOF numbering of the banded factor."""
+    P = solver.perm
+    out_v = [np.concatenate([x[:nV], x[nV:][P]]) for x in vecs]
+    out_m = []
+    for M in mats:
+        M = M.tocsr()
+        Mp = (M[P][:, P] if M.shape[0] == M.shape[1] else M[:, P]).tocsr()
+        Mp.sort_indices()
+        out_m.append((Mp.indptr, Mp.indices, Mp.data))
+    return out_v, out_m
+
+
 def _march(kernel, n_t: int, wheels_block: Callable, solver, cache: _ColumnCache, node_of,
            n_wheels: int, head: tuple, tail: tuple, stats: np.ndarray) -> int:  # fmt: skip
     """Run a fused kernel over steps 1..n_t-1 in blocks of ``_BLOCK_STEPS``, the wheel data of a
     block evaluated at once, the column cache enlarged when the kernel reports it full.
     ``head`` are the kernel's arguments after the wheel data and before the factor, ``tail``
-    those after the cache. Returns the columns computed."""
+    those after the cache; the track–bridge parts of both must be in the reordered numbering
+    of the factor (``_reordered``). Returns the columns computed."""
     nS = solver.chol.shape[1]
     ep, ef, ev, rd = solver.envelope()
-    perm = np.ascontiguousarray(solver.perm, dtype=np.int64)
-    inv = np.ascontiguousarray(solver.inv, dtype=np.int64)
-    rail = np.ascontiguousarray(cache.rail, dtype=np.int64)
-    pos = np.ascontiguousarray(cache.pos, dtype=np.int64)
-    node = np.ascontiguousarray(node_of, dtype=np.int64)
+    inv = solver.inv
+    rail = np.ascontiguousarray(inv[cache.rail], dtype=np.int64)
+    pos = np.ascontiguousarray(cache.pos[solver.perm], dtype=np.int64)
+    node = np.ascontiguousarray(node_of[solver.perm], dtype=np.int64)
     slot = np.full(nS, -1, dtype=np.int64)
     cap = 4 * n_wheels + 64
     store = np.empty((cap, rail.size))
@@ -401,10 +415,11 @@ def _march(kernel, n_t: int, wheels_block: Callable, solver, cache: _ColumnCache
     k = 1
     while k < n_t:
         kb, k_end = k, min(n_t, k + _BLOCK_STEPS)
-        blk = wheels_block(kb, k_end)
+        blk = list(wheels_block(kb, k_end))
+        blk[1] = inv[blk[1]]  # wheel DOFs in the reordered numbering
         while k < k_end:
             nfree = int(stats[2])
-            k = kernel(k, k_end, kb, *blk, *head, ep, ef, ev, rd, perm, inv, slot, free, nfree,
+            k = kernel(k, k_end, kb, *blk, *head, ep, ef, ev, rd, slot, free, nfree,
                        store, rail, pos, node, *pairs, *tail, stats)  # fmt: skip
             if k < k_end:  # the column cache is full: double it (the pair blocks stay valid)
                 nfree, cap = int(stats[2]), store.shape[0]
@@ -682,17 +697,15 @@ def solve_ttbi(
     kernel = _use_kernels(method, solver)
     if kernel:
         stats = np.zeros(3, dtype=np.int64)
-        u, vel, acc = u.copy(), vel.copy(), acc.copy()
+        (u, vel, acc), (Mc, Cc, Pc) = _reordered(solver, nV, (u, vel, acc), (MS, CS, Pb))
         c = np.ascontiguousarray
         head = (u, vel, acc, a0, a1, a2, a3, b2, b3, v, float(gravity_m_s2),
                 c(MV, dtype=float).reshape(nV, nV), c(CV, dtype=float).reshape(nV, nV),
                 c(fV_const, dtype=float), c(NV, dtype=float).reshape(nw, nV), c(kp, dtype=float),
                 c(cp, dtype=float), c(mw, dtype=float), c(fw, dtype=float),
                 c(AVinv).reshape(nV, nV), c(AVinvNVt).reshape(nV, nw),
-                c(NVAinvNVt).reshape(nw, nw),
-                MS.indptr, MS.indices, MS.data, CS.indptr, CS.indices, CS.data)  # fmt: skip
-        Pd = Pb.tocsr()
-        tail = (Pd.indptr, Pd.indices, Pd.data, body_dofs.astype(np.int64),
+                c(NVAinvNVt).reshape(nw, nw), *Mc, *Cc)  # fmt: skip
+        tail = (*Pc, body_dofs.astype(np.int64),
                 disp_h, acc_h, Q_h, body_h)  # fmt: skip
         cache.computed = _march(_tk.rigid_march, n_t, wheels_block, solver, cache, node_of, nw,
                                 head, tail, stats)  # fmt: skip
@@ -970,15 +983,13 @@ def _hertz_passage(p: _Passage, hertz: HertzContact, max_iter: int) -> TTBIResul
             on_b, dofs_b, N0_b, _, _, r_b, _, _ = p.wheels_block(k0, k1)
             return on_b, dofs_b, N0_b, r_b
 
-        u, vel, acc = u.copy(), vel.copy(), acc.copy()
+        (u, vel, acc), (Mc, Cc, Pc) = _reordered(solver, nV, (u, vel, acc), (MS, CS, p.deck_rows))
         active = active.copy()
-        Pd = p.deck_rows.tocsr()
         head = (u, vel, acc, active, a0, a1, a2, a3, b2, b3,
                 np.ascontiguousarray(MV), np.ascontiguousarray(CV), fV0,
                 wdof.astype(np.int64), kc, np.ascontiguousarray(AVinv),
-                np.ascontiguousarray(AVinv_w), np.ascontiguousarray(Gvv),
-                MS.indptr, MS.indices, MS.data, CS.indptr, CS.indices, CS.data)  # fmt: skip
-        tail = (Pd.indptr, Pd.indices, Pd.data, body_dofs.astype(np.int64), int(max_iter),
+                np.ascontiguousarray(AVinv_w), np.ascontiguousarray(Gvv), *Mc, *Cc)  # fmt: skip
+        tail = (*Pc, body_dofs.astype(np.int64), int(max_iter),
                 disp_h, acc_h, Q_h, body_h, loss_steps, iterations)  # fmt: skip
         computed = _march(_tk.hertz_march, n_t, block, solver, cache, node_of, nw, head, tail,
                           stats)  # fmt: skip
