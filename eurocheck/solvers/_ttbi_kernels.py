@@ -208,16 +208,6 @@ def _newmark_rhs(u, vel, acc, a0, a2, a3, a1, b2, b3, A, B):
 
 
 @_njit
-def _dense_matvec(M, x, x0, out, o0, scale):
-    """out[o0 + i] += scale * (M x[x0:x0 + ncol])_i."""
-    for i in range(M.shape[0]):
-        s = 0.0
-        for j in range(M.shape[1]):
-            s += M[i, j] * x[x0 + j]
-        out[o0 + i] += scale * s
-
-
-@_njit
 def _record_deck(k, u, acc, nV, dp, di, dd, body_dofs, disp_h, acc_h, body_h):
     for p in range(dp.size - 1):
         s = 0.0
@@ -236,7 +226,7 @@ def hertz_march(
     k0, k1, kb, on_b, dofs_b, N0_b, r_b,
     u, vel, acc, active,
     a0, a1, a2, a3, b2, b3,
-    MV, CV, fV0, wdof, kc, AVinv, AVinv_w, Gvv,
+    mvp, mvi, mvd, cvp, cvi, cvd, fV0, wdof, kc, aip, aii, aid, AVinv_w, Gvv,
     Mp, Mi, Md, Cp, Ci, Cd,
     ep, ef, ev, rd,
     slot, free, nfree_in, store, rail, pos, node_of,
@@ -247,7 +237,7 @@ def hertz_march(
     """Hertz-contact steps k0..k1-1 (the numpy loop of ``_hertz_passage``). Wheel data of
     step k in row ``k - kb`` of ``on_b`` etc. ``stats``: [unsettled steps, columns computed,
     free slots]. Returns the step reached."""
-    nV = MV.shape[0]
+    nV = fV0.size
     nS = rd.size
     n = nV + nS
     nw = kc.size
@@ -287,13 +277,13 @@ def hertz_march(
             b[i] = fV0[i]
         for i in range(nV, n):
             b[i] = 0.0
-        _dense_matvec(MV, A, 0, b, 0, 1.0)
-        _dense_matvec(CV, B, 0, b, 0, 1.0)
+        _csr_matvec(mvp, mvi, mvd, A, 0, b, 0)
+        _csr_matvec(cvp, cvi, cvd, B, 0, b, 0)
         _csr_matvec(Mp, Mi, Md, A, nV, b, nV)
         _csr_matvec(Cp, Ci, Cd, B, nV, b, nV)
         for i in range(nV):
             yV[i] = 0.0
-        _dense_matvec(AVinv, b, 0, yV, 0, 1.0)
+        _csr_matvec(aip, aii, aid, b, 0, yV, 0)
         _band_solve(ep, ef, ev, rd, b[nV:], yS)
         for i in range(nw):
             for j in range(nw):
@@ -403,7 +393,7 @@ def rigid_march(
     k0, k1, kb, on_b, dofs_b, N0_b, N1_b, N2_b, r_b, r1_b, r2_b,
     u, vel, acc,
     a0, a1, a2, a3, b2, b3, v, grav,
-    MV, CV, fVc, NV, kp, cp, mw, fw, AVinv, AVinvNVt, NVAinvNVt,
+    mvp, mvi, mvd, cvp, cvi, cvd, fVc, NV, kp, cp, mw, fw, aip, aii, aid, AVinvNVt, NVAinvNVt,
     Mp, Mi, Md, Cp, Ci, Cd,
     ep, ef, ev, rd,
     slot, free, nfree_in, store, rail, pos, node_of,
@@ -413,7 +403,7 @@ def rigid_march(
 ):  # fmt: skip
     """Rigid-contact steps k0..k1-1 (the numpy Woodbury loop of ``solve_ttbi``).
     ``stats``: [unused, columns computed, free slots]. Returns the step reached."""
-    nV = MV.shape[0]
+    nV = fVc.size
     nS = rd.size
     n = nV + nS
     nw = kp.size
@@ -461,8 +451,8 @@ def rigid_march(
             w -= cp[i] * be
             for p in range(nV):
                 b[p] += NV[i, p] * w
-        _dense_matvec(MV, A, 0, b, 0, 1.0)
-        _dense_matvec(CV, B, 0, b, 0, 1.0)
+        _csr_matvec(mvp, mvi, mvd, A, 0, b, 0)
+        _csr_matvec(cvp, cvi, cvd, B, 0, b, 0)
         for p in range(nV, n):
             b[p] = 0.0
         _csr_matvec(Mp, Mi, Md, A, nV, b, nV)
@@ -490,7 +480,7 @@ def rigid_march(
                 hw[i, c] = aw[i] * N0[i, c] - cp[i] * v * N1[i, c]
         for p in range(nV):
             yV[p] = 0.0
-        _dense_matvec(AVinv, b, 0, yV, 0, 1.0)
+        _csr_matvec(aip, aii, aid, b, 0, yV, 0)
         _band_solve(ep, ef, ev, rd, b[nV:], yS)
         na = 0
         for i in range(nw):

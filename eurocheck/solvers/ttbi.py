@@ -375,6 +375,15 @@ def _use_kernels(method: str, solver: _SymmetricSolver) -> bool:
     return _tk.HAVE_NUMBA and method == "woodbury" and solver.banded
 
 
+def _csr(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A dense vehicle matrix as CSR arrays without its exact zeros (the vehicles are
+    uncoupled: the blocks of M, C and the inverse effective matrix are per vehicle), in the
+    row order of the dense product, so ``M @ x`` is the same sum."""
+    S = sp.csr_matrix(np.asarray(M, dtype=float))
+    S.sort_indices()
+    return S.indptr, S.indices, S.data
+
+
 def _reordered(solver: _SymmetricSolver, nV: int, vecs, mats):
     """The state vectors (track–bridge part after ``nV``) and the track–bridge matrices (CSR;
     columns only for a non-square one) in the reordered DOF numbering of the banded factor."""
@@ -700,10 +709,9 @@ def solve_ttbi(
         (u, vel, acc), (Mc, Cc, Pc) = _reordered(solver, nV, (u, vel, acc), (MS, CS, Pb))
         c = np.ascontiguousarray
         head = (u, vel, acc, a0, a1, a2, a3, b2, b3, v, float(gravity_m_s2),
-                c(MV, dtype=float).reshape(nV, nV), c(CV, dtype=float).reshape(nV, nV),
-                c(fV_const, dtype=float), c(NV, dtype=float).reshape(nw, nV), c(kp, dtype=float),
-                c(cp, dtype=float), c(mw, dtype=float), c(fw, dtype=float),
-                c(AVinv).reshape(nV, nV), c(AVinvNVt).reshape(nV, nw),
+                *_csr(MV), *_csr(CV), c(fV_const, dtype=float),
+                c(NV, dtype=float).reshape(nw, nV), c(kp, dtype=float), c(cp, dtype=float),
+                c(mw, dtype=float), c(fw, dtype=float), *_csr(AVinv), c(AVinvNVt).reshape(nV, nw),
                 c(NVAinvNVt).reshape(nw, nw), *Mc, *Cc)  # fmt: skip
         tail = (*Pc, body_dofs.astype(np.int64),
                 disp_h, acc_h, Q_h, body_h)  # fmt: skip
@@ -986,8 +994,7 @@ def _hertz_passage(p: _Passage, hertz: HertzContact, max_iter: int) -> TTBIResul
         (u, vel, acc), (Mc, Cc, Pc) = _reordered(solver, nV, (u, vel, acc), (MS, CS, p.deck_rows))
         active = active.copy()
         head = (u, vel, acc, active, a0, a1, a2, a3, b2, b3,
-                np.ascontiguousarray(MV), np.ascontiguousarray(CV), fV0,
-                wdof.astype(np.int64), kc, np.ascontiguousarray(AVinv),
+                *_csr(MV), *_csr(CV), fV0, wdof.astype(np.int64), kc, *_csr(AVinv),
                 np.ascontiguousarray(AVinv_w), np.ascontiguousarray(Gvv), *Mc, *Cc)  # fmt: skip
         tail = (*Pc, body_dofs.astype(np.int64), int(max_iter),
                 disp_h, acc_h, Q_h, body_h, loss_steps, iterations)  # fmt: skip
