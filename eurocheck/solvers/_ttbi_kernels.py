@@ -113,39 +113,90 @@ def _lu_solve(A, b):
 
 
 @_njit
-def _fill_columns(dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, e, z, x):
-    """Compute the missing cache columns of the rail DOFs under the wheels in contact.
-    Returns (columns computed, free slots left), or (-1, nfree) if the cache is too small."""
+def _band_solve_multi(ep, ef, ev, rd, X, j0):
+    """``_band_solve`` for the r columns of X (n × r) in place; rows before j0 of X are zero."""
+    n = rd.size
+    r = X.shape[1]
+    for j in range(j0, n):
+        i0 = ef[j] if ef[j] > j0 else j0
+        p = ep[j] + i0 - ef[j]
+        for i in range(i0, j):
+            f = ev[p]
+            for c in range(r):
+                X[j, c] -= f * X[i, c]
+            p += 1
+        f = rd[j]
+        for c in range(r):
+            X[j, c] *= f
+    for j in range(n - 1, -1, -1):
+        f = rd[j]
+        for c in range(r):
+            X[j, c] *= f
+        p = ep[j]
+        for i in range(ef[j], j):
+            g = ev[p]
+            for c in range(r):
+                X[i, c] -= g * X[j, c]
+            p += 1
+
+
+#: Columns of the cache computed in one multi-right-hand-side solve, and rail nodes ahead of a
+#: missing column whose columns are computed with it (the wheels behind will need them soon).
+_BATCH = 8
+_AHEAD = 3
+
+
+@_njit
+def _fill_columns(dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, node_of, node_dofs):
+    """Compute the missing cache columns of the rail DOFs under the wheels in contact, with
+    those of the next ``_AHEAD`` rail nodes, ``_BATCH`` at a time. Returns (columns computed,
+    free slots left), or (-1, nfree) if the cache is too small."""
     nw = dofs.shape[0]
-    miss = 0
-    for i in range(nw):  # count distinct missing DOFs (marking them with -2)
+    todo = np.empty(4 * nw * (1 + 2 * _AHEAD), dtype=np.int64)
+    m = 0
+    for i in range(nw):  # distinct missing DOFs, marked with -2
         if on[i]:
             for c in range(4):
                 j = dofs[i, c]
                 if slot[j] == -1:
                     slot[j] = -2
-                    miss += 1
-    if miss > nfree:
-        for i in range(nw):
-            if on[i]:
-                for c in range(4):
-                    if slot[dofs[i, c]] == -2:
-                        slot[dofs[i, c]] = -1
+                    todo[m] = j
+                    m += 1
+    m0 = m
+    for q in range(m0):
+        nd = node_of[todo[q]]
+        if nd < 0:
+            continue
+        for a in range(1, _AHEAD + 1):
+            if nd + a >= node_dofs.shape[0]:
+                break
+            for c in range(2):
+                j = node_dofs[nd + a, c]
+                if j >= 0 and slot[j] == -1:
+                    slot[j] = -2
+                    todo[m] = j
+                    m += 1
+    if m > nfree:
+        for q in range(m):
+            slot[todo[q]] = -1
         return -1, nfree
-    for i in range(nw):
-        if on[i]:
-            for c in range(4):
-                j = dofs[i, c]
-                if slot[j] == -2:
-                    nfree -= 1
-                    sl = free[nfree]
-                    e[j] = 1.0
-                    _band_solve(ep, ef, ev, rd, e, x)
-                    e[j] = 0.0
-                    for q in range(rail.size):
-                        store[sl, q] = x[rail[q]]
-                    slot[j] = sl
-    return miss, nfree
+    n = rd.size
+    for q0 in range(0, m, _BATCH):
+        r = min(_BATCH, m - q0)
+        X = np.zeros((n, r))
+        j0 = n
+        for c in range(r):
+            j = todo[q0 + c]
+            X[j, c] = 1.0
+            j0 = min(j0, j)
+        _band_solve_multi(ep, ef, ev, rd, X, j0)
+        for c in range(r):
+            nfree -= 1
+            sl = free[nfree]
+            for q in range(rail.size):
+                store[sl, q] = X[rail[q], c]
+            slot[todo[q0 + c]] = sl
+    return m, nfree
 
 
 @_njit
@@ -229,7 +280,7 @@ def hertz_march(
     mvp, mvi, mvd, cvp, cvi, cvd, fV0, wdof, kc, aip, aii, aid, AVinv_w, Gvv,
     Mp, Mi, Md, Cp, Ci, Cd,
     ep, ef, ev, rd,
-    slot, free, nfree_in, store, rail, pos, node_of,
+    slot, free, nfree_in, store, rail, pos, node_of, node_dofs,
     Bp, prev_dofs, prev_on,
     dp, di, dd, body_dofs, max_iter,
     disp_h, acc_h, Q_h, body_h, loss_steps, iterations, stats,
@@ -247,9 +298,6 @@ def hertz_march(
     yS = np.empty(nS)
     fS = np.zeros(nS)
     dS = np.empty(nS)
-    e = np.zeros(nS)
-    z = np.empty(nS)
-    xw = np.empty(nS)
     yV = np.empty(nV)
     G = np.empty((nw, nw))
     g = np.empty(nw)
@@ -265,7 +313,7 @@ def hertz_march(
         N0 = N0_b[row]
         r = r_b[row]
         got, nfree = _fill_columns(
-            dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, e, z, xw
+            dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, node_of, node_dofs
         )
         if got < 0:
             stats[2] = nfree
@@ -396,7 +444,7 @@ def rigid_march(
     mvp, mvi, mvd, cvp, cvi, cvd, fVc, NV, kp, cp, mw, fw, aip, aii, aid, AVinvNVt, NVAinvNVt,
     Mp, Mi, Md, Cp, Ci, Cd,
     ep, ef, ev, rd,
-    slot, free, nfree_in, store, rail, pos, node_of,
+    slot, free, nfree_in, store, rail, pos, node_of, node_dofs,
     Bp, prev_dofs, prev_on,
     dp, di, dd, body_dofs,
     disp_h, acc_h, Q_h, body_h, stats,
@@ -412,9 +460,6 @@ def rigid_march(
     b = np.empty(n)
     yS = np.empty(nS)
     bS = np.empty(nS)
-    e = np.zeros(nS)
-    z = np.empty(nS)
-    xw = np.empty(nS)
     yV = np.empty(nV)
     gw = np.empty((nw, 4))
     aw = np.empty(nw)
@@ -432,7 +477,7 @@ def rigid_march(
         r1 = r1_b[row]
         r2 = r2_b[row]
         got, nfree = _fill_columns(
-            dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, e, z, xw
+            dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, node_of, node_dofs
         )
         if got < 0:
             stats[2] = nfree

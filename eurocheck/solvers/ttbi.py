@@ -411,6 +411,13 @@ def _march(kernel, n_t: int, wheels_block: Callable, solver, cache: _ColumnCache
     rail = np.ascontiguousarray(inv[cache.rail], dtype=np.int64)
     pos = np.ascontiguousarray(cache.pos[solver.perm], dtype=np.int64)
     node = np.ascontiguousarray(node_of[solver.perm], dtype=np.int64)
+    # the (reordered) DOFs of every rail node, -1 where constrained
+    n_nodes = int(node_of.max()) + 1 if node_of.size else 0
+    node_dofs = np.full((n_nodes, 2), -1, dtype=np.int64)
+    js = np.nonzero(node_of >= 0)[0]
+    for j in js:
+        k = 0 if node_dofs[node_of[j], 0] < 0 else 1
+        node_dofs[node_of[j], k] = inv[j]
     slot = np.full(nS, -1, dtype=np.int64)
     cap = 4 * n_wheels + 64
     store = np.empty((cap, rail.size))
@@ -429,7 +436,7 @@ def _march(kernel, n_t: int, wheels_block: Callable, solver, cache: _ColumnCache
         while k < k_end:
             nfree = int(stats[2])
             k = kernel(k, k_end, kb, *blk, *head, ep, ef, ev, rd, slot, free, nfree,
-                       store, rail, pos, node, *pairs, *tail, stats)  # fmt: skip
+                       store, rail, pos, node, node_dofs, *pairs, *tail, stats)  # fmt: skip
             if k < k_end:  # the column cache is full: double it (the pair blocks stay valid)
                 nfree, cap = int(stats[2]), store.shape[0]
                 store = np.concatenate([store, np.empty_like(store)])
