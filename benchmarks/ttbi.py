@@ -224,7 +224,9 @@ def main() -> None:
     print(head)
     cars = [1, 2] if a.quick else [1, 2, 4, 8]
     for n in cars:
-        print(row(f"AVE x{n} cars", measure("ave-s103-8car", repeat, a.quick, n_cars=n)), flush=True)
+        print(
+            row(f"AVE x{n} cars", measure("ave-s103-8car", repeat, a.quick, n_cars=n)), flush=True
+        )
     for ap_m in [50.0, 100.0] if a.quick else [50.0, 100.0, 200.0, 400.0]:
         m = measure("ttb2d-manchester", repeat, a.quick, approach_m=ap_m)
         print(row(f"Manchester track+{ap_m:.0f}m", m), flush=True)
