@@ -46,6 +46,14 @@ of each contact element. Two methods:
     The effective matrix is assembled and factorised afresh at every step (the TTB-2D
     approach, with a sparse LU). For cross-checking and timing.
 
+With numba (the extra ``fast``; ``EUROCHECK_NO_NUMBA=1`` disables it) and a banded factor, the
+Woodbury time march runs in one fused kernel per block of steps
+(:mod:`eurocheck.solvers._ttbi_kernels`): the same arithmetic in another summation order
+(results agree with the numpy loop to rounding), in the reordered DOF numbering of the factor,
+with the substitutions on the factor's envelope, the column cache in the kernel (columns computed
+in batches, a few rail nodes ahead of the wheels) and the wheel-pair blocks of ``A_S⁻¹`` re-read
+only when a wheel moves to another element. The loop makes no BLAS calls.
+
 Nothing of size DOFs × steps is stored: only the histories of the deck points, the contact
 forces and the vehicle accelerations.
 """
