@@ -31,7 +31,7 @@ except ImportError:  # pragma: no cover - exercised where numba is absent
     numba = None
     HAVE_NUMBA = False
 
-__all__ = ["HAVE_NUMBA", "hertz_march", "rigid_march"]
+__all__ = ["AHEAD", "BATCH", "HAVE_NUMBA", "hertz_march", "rigid_march"]
 
 
 def _njit(f):
@@ -142,17 +142,17 @@ def _band_solve_multi(ep, ef, ev, rd, X, j0):
 
 #: Columns of the cache computed in one multi-right-hand-side solve, and rail nodes ahead of a
 #: missing column whose columns are computed with it (the wheels behind will need them soon).
-_BATCH = 8
-_AHEAD = 3
+BATCH = 8
+AHEAD = 3
 
 
 @_njit
 def _fill_columns(dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, node_of, node_dofs):
     """Compute the missing cache columns of the rail DOFs under the wheels in contact, with
-    those of the next ``_AHEAD`` rail nodes, ``_BATCH`` at a time. Returns (columns computed,
+    those of the next ``AHEAD`` rail nodes, ``BATCH`` at a time. Returns (columns computed,
     free slots left), or (-1, nfree) if the cache is too small."""
     nw = dofs.shape[0]
-    todo = np.empty(4 * nw * (1 + 2 * _AHEAD), dtype=np.int64)
+    todo = np.empty(4 * nw * (1 + 2 * AHEAD), dtype=np.int64)
     m = 0
     for i in range(nw):  # distinct missing DOFs, marked with -2
         if on[i]:
@@ -167,7 +167,7 @@ def _fill_columns(dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, node
         nd = node_of[todo[q]]
         if nd < 0:
             continue
-        for a in range(1, _AHEAD + 1):
+        for a in range(1, AHEAD + 1):
             if nd + a >= node_dofs.shape[0]:
                 break
             for c in range(2):
@@ -181,8 +181,8 @@ def _fill_columns(dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, node
             slot[todo[q]] = -1
         return -1, nfree
     n = rd.size
-    for q0 in range(0, m, _BATCH):
-        r = min(_BATCH, m - q0)
+    for q0 in range(0, m, BATCH):
+        r = min(BATCH, m - q0)
         X = np.zeros((n, r))
         j0 = n
         for c in range(r):

@@ -407,7 +407,8 @@ def _reordered(solver: _SymmetricSolver, nV: int, vecs, mats):
 
 
 def _march(kernel, n_t: int, wheels_block: Callable, solver, cache: _ColumnCache, node_of,
-           n_wheels: int, head: tuple, tail: tuple, stats: np.ndarray) -> int:  # fmt: skip
+           n_wheels: int, head: tuple, tail: tuple, stats: np.ndarray, rail_x_m: np.ndarray,
+           wheel_offsets_m: np.ndarray) -> int:  # fmt: skip
     """Run a fused kernel over steps 1..n_t-1 in blocks of ``_BLOCK_STEPS``, the wheel data of a
     block evaluated at once, the column cache enlarged when the kernel reports it full.
     ``head`` are the kernel's arguments after the wheel data and before the factor, ``tail``
@@ -423,11 +424,17 @@ def _march(kernel, n_t: int, wheels_block: Callable, solver, cache: _ColumnCache
     n_nodes = int(node_of.max()) + 1 if node_of.size else 0
     node_dofs = np.full((n_nodes, 2), -1, dtype=np.int64)
     js = np.nonzero(node_of >= 0)[0]
-    for j in js:
-        k = 0 if node_dofs[node_of[j], 0] < 0 else 1
-        node_dofs[node_of[j], k] = inv[j]
+    js = js[np.argsort(node_of[js], kind="stable")]
+    nd = node_of[js]
+    second = np.r_[False, nd[1:] == nd[:-1]]
+    node_dofs[nd, second.astype(int)] = inv[js]
     slot = np.full(nS, -1, dtype=np.int64)
-    cap = 4 * n_wheels + 64
+    # columns in flight: the rail DOFs under the train (node spacing from the rail) + margin
+    x = rail_x_m
+    span = float(np.max(wheel_offsets_m)) if np.size(wheel_offsets_m) else 0.0
+    i_hi = np.searchsorted(x, x + span + 1.0, side="right")
+    cap = int(min(rail.size, 2 * (np.max(i_hi - np.arange(x.size)) + 2 * _tk.AHEAD + 4)))
+    cap = max(cap, 4 * n_wheels) + 64
     store = np.empty((cap, rail.size))
     free = np.arange(cap - 1, -1, -1, dtype=np.int64)
     stats[2] = cap
@@ -731,7 +738,7 @@ def solve_ttbi(
         tail = (*Pc, body_dofs.astype(np.int64),
                 disp_h, acc_h, Q_h, body_h)  # fmt: skip
         cache.computed = _march(_tk.rigid_march, n_t, wheels_block, solver, cache, node_of, nw,
-                                head, tail, stats)  # fmt: skip
+                                head, tail, stats, S.rail.x_m, offs)  # fmt: skip
     for k in range(1, n_t if not kernel else 1):
         A = a0 * u + a2 * vel + a3 * acc
         B = a1 * u + b2 * vel + b3 * acc
@@ -1014,7 +1021,7 @@ def _hertz_passage(p: _Passage, hertz: HertzContact, max_iter: int) -> TTBIResul
         tail = (*Pc, body_dofs.astype(np.int64), int(max_iter),
                 disp_h, acc_h, Q_h, body_h, loss_steps, iterations)  # fmt: skip
         computed = _march(_tk.hertz_march, n_t, block, solver, cache, node_of, nw, head, tail,
-                          stats)  # fmt: skip
+                          stats, S.rail.x_m, tm.wheel_offsets_m)  # fmt: skip
         unsettled = int(stats[0])
         cache.computed = computed
     for k in range(1, n_t if not kernel else 1):
