@@ -46,6 +46,14 @@ of each contact element. Two methods:
     The effective matrix is assembled and factorised afresh at every step (the TTB-2D
     approach, with a sparse LU). For cross-checking and timing.
 
+With numba (the extra ``fast``; ``EUROCHECK_NO_NUMBA=1`` disables it) and a banded factor, the
+Woodbury time march runs in one fused kernel per block of steps
+(:mod:`eurocheck.solvers._ttbi_kernels`): the same arithmetic in another summation order
+(results agree with the numpy loop to rounding), in the reordered DOF numbering of the factor,
+with the substitutions on the factor's envelope, the column cache in the kernel (columns computed
+in batches, a few rail nodes ahead of the wheels) and the wheel-pair blocks of ``A_S⁻¹`` re-read
+only when a wheel moves to another element. The loop makes no BLAS calls.
+
 Nothing of size DOFs × steps is stored: only the histories of the deck points, the contact
 forces and the vehicle accelerations.
 """
@@ -63,6 +71,7 @@ import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
+from eurocheck.solvers import _ttbi_kernels as _tk
 from eurocheck.structure.beam import BeamModel
 from eurocheck.track.ballasted import BallastedTrack, build_ballasted_system
 from eurocheck.track.profiles import Profile
@@ -283,6 +292,9 @@ class _SymmetricSolver:
         self.perm = reverse_cuthill_mckee(A.tocsr(), symmetric_mode=True)
         Ap = A[self.perm][:, self.perm].tocoo()
         bw = int(np.abs(Ap.row - Ap.col).max()) if Ap.nnz else 0
+        # first row of every column's envelope (upper triangle of the reordered matrix)
+        self.first = np.arange(n)
+        np.minimum.at(self.first, Ap.col, Ap.row)
         self.banded = False
         if bw <= self.MAX_BANDWIDTH:
             ab = np.zeros((bw + 1, n))
@@ -297,6 +309,20 @@ class _SymmetricSolver:
         if not self.banded:
             self.lu = spla.splu(A.tocsc(), permc_spec="COLAMD")
         self.bandwidth = bw
+
+    def envelope(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The banded factor U by its envelope (the numba kernels' storage): column j holds
+        rows ``first[j]..j-1`` in ``val[ptr[j]:ptr[j + 1]]``; ``rdiag = 1 / diag(U)``. The first
+        row is that of the reordered matrix (no fill outside the envelope)."""
+        bw, n = self.bandwidth, self.chol.shape[1]
+        first = self.first
+        lens = np.arange(n) - first
+        ptr = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(lens, out=ptr[1:])
+        cols = np.repeat(np.arange(n), lens)
+        rows = np.arange(ptr[-1]) - np.repeat(ptr[:-1], lens) + np.repeat(first, lens)
+        val = np.ascontiguousarray(self.chol[bw + rows - cols, cols])
+        return ptr, first.astype(np.int64), val, 1.0 / self.chol[bw]
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         if not self.banded:
@@ -346,6 +372,95 @@ class _ColumnCache:
         js = np.nonzero((self.slot >= 0) & (node_of >= 0) & (node_of < node_min))[0]
         self.free += self.slot[js].tolist()
         self.slot[js] = -1
+
+
+#: Time steps whose wheel data (shape functions, profile) are evaluated at once for the kernels.
+_BLOCK_STEPS = 1024
+
+
+def _use_kernels(method: str, solver: _SymmetricSolver) -> bool:
+    """The fused numba kernels run the Woodbury path on a banded factor when numba is there."""
+    return _tk.HAVE_NUMBA and method == "woodbury" and solver.banded
+
+
+def _csr(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A dense vehicle matrix as CSR arrays without its exact zeros (the vehicles are
+    uncoupled: the blocks of M, C and the inverse effective matrix are per vehicle), in the
+    row order of the dense product, so ``M @ x`` is the same sum."""
+    S = sp.csr_matrix(np.asarray(M, dtype=float))
+    S.sort_indices()
+    return S.indptr, S.indices, S.data
+
+
+def _reordered(solver: _SymmetricSolver, nV: int, vecs, mats):
+    """The state vectors (track–bridge part after ``nV``) and the track–bridge matrices (CSR;
+    columns only for a non-square one) in the reordered DOF numbering of the banded factor."""
+    P = solver.perm
+    out_v = [np.concatenate([x[:nV], x[nV:][P]]) for x in vecs]
+    out_m = []
+    for M in mats:
+        M = M.tocsr()
+        Mp = (M[P][:, P] if M.shape[0] == M.shape[1] else M[:, P]).tocsr()
+        Mp.sort_indices()
+        out_m.append((Mp.indptr, Mp.indices, Mp.data))
+    return out_v, out_m
+
+
+def _march(kernel, n_t: int, wheels_block: Callable, solver, cache: _ColumnCache, node_of,
+           n_wheels: int, head: tuple, tail: tuple, stats: np.ndarray, rail_x_m: np.ndarray,
+           wheel_offsets_m: np.ndarray) -> int:  # fmt: skip
+    """Run a fused kernel over steps 1..n_t-1 in blocks of ``_BLOCK_STEPS``, the wheel data of a
+    block evaluated at once, the column cache enlarged when the kernel reports it full.
+    ``head`` are the kernel's arguments after the wheel data and before the factor, ``tail``
+    those after the cache; the track–bridge parts of both must be in the reordered numbering
+    of the factor (``_reordered``). Returns the columns computed."""
+    nS = solver.chol.shape[1]
+    ep, ef, ev, rd = solver.envelope()
+    inv = solver.inv
+    rail = np.ascontiguousarray(inv[cache.rail], dtype=np.int64)
+    pos = np.ascontiguousarray(cache.pos[solver.perm], dtype=np.int64)
+    node = np.ascontiguousarray(node_of[solver.perm], dtype=np.int64)
+    # the (reordered) DOFs of every rail node, -1 where constrained
+    n_nodes = int(node_of.max()) + 1 if node_of.size else 0
+    node_dofs = np.full((n_nodes, 2), -1, dtype=np.int64)
+    js = np.nonzero(node_of >= 0)[0]
+    js = js[np.argsort(node_of[js], kind="stable")]
+    nd = node_of[js]
+    second = np.r_[False, nd[1:] == nd[:-1]]
+    node_dofs[nd, second.astype(int)] = inv[js]
+    slot = np.full(nS, -1, dtype=np.int64)
+    # columns in flight: the rail DOFs under the train (node spacing from the rail) + margin
+    x = rail_x_m
+    span = float(np.max(wheel_offsets_m)) if np.size(wheel_offsets_m) else 0.0
+    i_hi = np.searchsorted(x, x + span + 1.0, side="right")
+    cap = int(min(rail.size, 2 * (np.max(i_hi - np.arange(x.size)) + 2 * _tk.AHEAD + 4)))
+    cap = max(cap, 4 * n_wheels) + 64
+    store = np.empty((cap, rail.size))
+    free = np.arange(cap - 1, -1, -1, dtype=np.int64)
+    stats[2] = cap
+    pairs = (
+        np.zeros((n_wheels, n_wheels, 4, 4)),
+        np.full((n_wheels, 4), -1, dtype=np.int64),
+        np.zeros(n_wheels, dtype=np.bool_),
+    )
+    k = 1
+    while k < n_t:
+        kb, k_end = k, min(n_t, k + _BLOCK_STEPS)
+        blk = list(wheels_block(kb, k_end))
+        blk[1] = inv[blk[1]]  # wheel DOFs in the reordered numbering
+        while k < k_end:
+            nfree = int(stats[2])
+            k = kernel(k, k_end, kb, *blk, *head, ep, ef, ev, rd, slot, free, nfree,
+                       store, rail, pos, node, node_dofs, *pairs, *tail, stats)  # fmt: skip
+            if k < k_end:  # the column cache is full: double it (the pair blocks stay valid)
+                nfree, cap = int(stats[2]), store.shape[0]
+                store = np.concatenate([store, np.empty_like(store)])
+                grown = np.empty(2 * cap, dtype=np.int64)
+                grown[:nfree] = free[:nfree]
+                grown[nfree : nfree + cap] = np.arange(2 * cap - 1, cap - 1, -1)
+                free = grown
+                stats[2] = nfree + cap
+    return int(stats[1])
 
 
 def solve_ttbi(
@@ -495,6 +610,26 @@ def solve_ttbi(
             r, r1, r2 = (np.asarray(q, dtype=float) for q in profile.evaluate(xw))
         return on, dofs, N0, N1, N2, r, r1, r2
 
+    def wheels_block(k0: int, k1: int):
+        """``wheels_at`` of steps k0..k1-1 at once, each array with a leading step axis."""
+        xw = (xf[k0:k1, None] - offs[None, :]).ravel()
+        on = S.rail.on_beam(xw)
+        dofs, N0, N1, N2 = S.rail.shape(xw)
+        N0[~on] = N1[~on] = N2[~on] = 0.0
+        if profile is None:
+            r = r1 = r2 = np.zeros(xw.size)
+        else:
+            r, r1, r2 = (np.asarray(q, dtype=float) for q in profile.evaluate(xw))
+        m = k1 - k0
+        return (
+            on.reshape(m, nw),
+            np.ascontiguousarray(dofs, dtype=np.int64).reshape(m, nw, 4),
+            N0.reshape(m, nw, 4),
+            N1.reshape(m, nw, 4),
+            N2.reshape(m, nw, 4),
+            *(np.ascontiguousarray(q).reshape(m, nw) for q in (r, r1, r2)),
+        )
+
     if contact == "hertz":
         return _hertz_passage(
             _Passage(
@@ -507,6 +642,7 @@ def solve_ttbi(
                 points_m=pts,
                 deck_rows=Pb,
                 wheels_at=wheels_at,
+                wheels_block=wheels_block,
                 gravity_m_s2=gravity_m_s2,
                 method=method,
                 reference_frequencies_hz=freqs,
@@ -589,7 +725,21 @@ def solve_ttbi(
     record(0, u, vel, acc, dofs, N0, N1, N2, r, r1, r2)
 
     t_loop0 = time.perf_counter()
-    for k in range(1, n_t):
+    kernel = _use_kernels(method, solver)
+    if kernel:
+        stats = np.zeros(3, dtype=np.int64)
+        (u, vel, acc), (Mc, Cc, Pc) = _reordered(solver, nV, (u, vel, acc), (MS, CS, Pb))
+        c = np.ascontiguousarray
+        head = (u, vel, acc, a0, a1, a2, a3, b2, b3, v, float(gravity_m_s2),
+                *_csr(MV), *_csr(CV), c(fV_const, dtype=float),
+                c(NV, dtype=float).reshape(nw, nV), c(kp, dtype=float), c(cp, dtype=float),
+                c(mw, dtype=float), c(fw, dtype=float), *_csr(AVinv), c(AVinvNVt).reshape(nV, nw),
+                c(NVAinvNVt).reshape(nw, nw), *Mc, *Cc)  # fmt: skip
+        tail = (*Pc, body_dofs.astype(np.int64),
+                disp_h, acc_h, Q_h, body_h)  # fmt: skip
+        cache.computed = _march(_tk.rigid_march, n_t, wheels_block, solver, cache, node_of, nw,
+                                head, tail, stats, S.rail.x_m, offs)  # fmt: skip
+    for k in range(1, n_t if not kernel else 1):
         A = a0 * u + a2 * vel + a3 * acc
         B = a1 * u + b2 * vel + b3 * acc
         on, dofs, N0, N1, N2, r, r1, r2 = wheels_at(k)
@@ -708,6 +858,7 @@ class _Passage:
     method: str
     reference_frequencies_hz: tuple[float, float]
     t_wall0: float
+    wheels_block: Callable | None = None
 
 
 def _vehicle_with_wheelsets(
@@ -854,7 +1005,26 @@ def _hertz_passage(p: _Passage, hertz: HertzContact, max_iter: int) -> TTBIResul
     record(0, u, acc, kc * delta0)
 
     t_loop0 = time.perf_counter()
-    for k in range(1, n_t):
+    kernel = _use_kernels(p.method, solver) and p.wheels_block is not None
+    if kernel:
+        stats = np.zeros(3, dtype=np.int64)
+
+        def block(k0: int, k1: int):
+            on_b, dofs_b, N0_b, _, _, r_b, _, _ = p.wheels_block(k0, k1)
+            return on_b, dofs_b, N0_b, r_b
+
+        (u, vel, acc), (Mc, Cc, Pc) = _reordered(solver, nV, (u, vel, acc), (MS, CS, p.deck_rows))
+        active = active.copy()
+        head = (u, vel, acc, active, a0, a1, a2, a3, b2, b3,
+                *_csr(MV), *_csr(CV), fV0, wdof.astype(np.int64), kc, *_csr(AVinv),
+                np.ascontiguousarray(AVinv_w), np.ascontiguousarray(Gvv), *Mc, *Cc)  # fmt: skip
+        tail = (*Pc, body_dofs.astype(np.int64), int(max_iter),
+                disp_h, acc_h, Q_h, body_h, loss_steps, iterations)  # fmt: skip
+        computed = _march(_tk.hertz_march, n_t, block, solver, cache, node_of, nw, head, tail,
+                          stats, S.rail.x_m, tm.wheel_offsets_m)  # fmt: skip
+        unsettled = int(stats[0])
+        cache.computed = computed
+    for k in range(1, n_t if not kernel else 1):
         A = a0 * u + a2 * vel + a3 * acc
         B = a1 * u + b2 * vel + b3 * acc
         on, dofs, N0, _, _, r, _, _ = p.wheels_at(k)
