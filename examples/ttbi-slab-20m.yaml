@@ -1,9 +1,9 @@
 # Train–track–bridge interaction: a 20 m prestressed-concrete span on slab (ballastless) track,
-# n0 ≈ 5 Hz, HSLM-A1 at two speeds up to its resonance (n0 · D = 5.0 Hz × 18 m ≈ 324 km/h).
+# n0 ≈ 5 Hz, HSLM-A1 at four speeds up to its resonance (n0 · D = 5.0 Hz × 18 m ≈ 324 km/h).
 # The moving-force model and the TTBI model run the same train at the same speeds; the TTBI
 # model adds running safety (EN 14363 wheel unloading, contact loss) and passenger comfort
 # (EN 1990 A2.4.4.3 car-body acceleration), and shows the interaction's reduction of the deck
-# response. A TTBI passage of an HSLM-A train takes ~15–25 s, hence the two speeds: the speed
+# response. A TTBI passage of an HSLM-A train takes a few seconds, hence the four speeds: the speed
 # range finding fails on purpose (EN 1991-2 6.4.6.2 asks for the full range; widen
 # analysis.speeds and use --jobs for a design run).
 name: Simply supported 20 m span, slab track, TTBI
@@ -20,7 +20,7 @@ line:
   track_maintenance: careful
 analysis:
   trains: [HSLM-A1]            # TTBI runs trains with vehicle data: HSLM-A1..A10, manchester-benchmark
-  speeds: {min: 305 km/h, max: 325 km/h, step: 20 km/h, refine: false}
+  speeds: {min: 295 km/h, max: 325 km/h, step: 10 km/h, refine: false}
   models: [moving-force, ttbi]
 ttbi:
   vehicle_model: full          # full (car bodies, bogies, wheelsets) | wheel

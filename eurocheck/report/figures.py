@@ -622,6 +622,12 @@ def deck_envelopes(
                 (h,) = ax.plot(x, st, label="static (crawl), max / min over trains", **crawl)
                 if len(handles) < 3:
                     handles.append(h)
+        if hi is None and lo is None:  # e.g. the TTBI model, which gives no section forces
+            ax.text(
+                0.5, 0.5, "not computed by this model", transform=ax.transAxes,
+                ha="center", va="center", color=COLORS["grey"],
+            )  # fmt: skip
+            ax.set_yticks([])
         ax.axhline(0.0, color=COLORS["grey"], lw=0.6, zorder=2)
         ax.set_title(title)
         ax.set_ylabel(ylabel)

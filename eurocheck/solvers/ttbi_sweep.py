@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from eurocheck.response import ENVELOPE_COLUMNS, Modes, Response, TimeHistory
+from eurocheck.response import ENVELOPE_COLUMNS, Modes, PointEnvelopes, Response, TimeHistory
 from eurocheck.signals import lowpass
 from eurocheck.solvers.ttbi import TTBIResult, solve_ttbi
 from eurocheck.structure.beam import BeamModel
@@ -238,6 +238,7 @@ def solve_ttbi_sweep(
         pool = None
         results_iter = map(_passage, args)
     rows: list[dict[str, Any]] = []
+    per_point: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # down, up, |acc| per row
     best: dict[str, tuple[float, dict[str, Any]]] = {}
     facts: dict[str, dict[str, Any]] = {}
     tension = False
@@ -248,6 +249,10 @@ def solve_ttbi_sweep(
             ia = int(np.argmax(acc_pt))
             down = -r.deck_disp_m.min(axis=0)
             idn = int(np.argmax(down))
+            # extremes at every deck point, including the state at rest (0) as the MF model
+            per_point.append(
+                (np.maximum(down, 0.0), np.minimum(-r.deck_disp_m.max(axis=0), 0.0), acc_pt)
+            )
             stat, stat_at = statics[train.name]
             wheel, worst = _wheel_columns(r, wheel_indices)
             cb = _car_body_columns(r)
@@ -347,6 +352,22 @@ def solve_ttbi_sweep(
         "wall_s": time.perf_counter() - t0,
     }
     damping = {"zeta": float(zeta), "rayleigh": "bridge damping at its first two bending modes"}
+    nan = np.full((len(per_point), pts.size), np.nan)  # TTBI gives no section forces
+    points = PointEnvelopes(
+        x_m=pts,
+        deflection_max_m=np.array([p[0] for p in per_point]).reshape(-1, pts.size),
+        deflection_min_m=np.array([p[1] for p in per_point]).reshape(-1, pts.size),
+        acc_absmax_ms2=np.array([p[2] for p in per_point]).reshape(-1, pts.size),
+        moment_max_nm=nan,
+        moment_min_nm=nan,
+        shear_absmax_n=nan,
+    )
     return Response(
-        model=model, envelopes=env, modes=modes, histories=histories, damping=damping, info=info
+        model=model,
+        envelopes=env,
+        modes=modes,
+        histories=histories,
+        damping=damping,
+        info=info,
+        point_envelopes=points,
     )
