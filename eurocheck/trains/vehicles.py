@@ -35,7 +35,6 @@ from pathlib import Path
 
 import numpy as np
 import scipy.linalg as sla
-import yaml
 from scipy.optimize import fsolve
 
 __all__ = [
@@ -781,7 +780,9 @@ def tune_bogie_vehicle(
 
 @lru_cache(maxsize=1)
 def _hslm_a_data() -> dict:
-    return yaml.safe_load(HSLM_A_VEHICLE_FILE.read_text(encoding="utf-8"))
+    from ruamel.yaml import YAML  # the project's YAML reader (PyYAML is not a dependency)
+
+    return YAML(typ="safe", pure=True).load(HSLM_A_VEHICLE_FILE.read_text(encoding="utf-8"))
 
 
 def hslm_a_vehicles(name: str, ruleset: Mapping) -> VehicleTrain:
