@@ -14,19 +14,10 @@ from pathlib import Path
 import pytest
 
 from eurocheck.outdir import MARKER, OutputFolderError, check_output_folder
+from tests.fixtures.cli import run
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "simply-supported-20m.yaml"
-
-
-def run(*args: str, cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "eurocheck.cli", *args],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=600,
-    )
 
 
 def tiny_case(folder: Path, name: str = "case.yaml") -> Path:
