@@ -464,12 +464,7 @@ def _ttbi_deck(
     slab) on the deck, so their mass per length is taken off the deck (same mesh, same EI)."""
     if track is None:
         return bridge.beam, 0.0
-    m_track = float(
-        track.rail_mass_kg_m + track.slab_mass_kg_m
-        if hasattr(track, "slab_mass_kg_m")
-        else track.rail_mass_kg_m
-        + (track.sleeper_mass_kg + track.ballast_mass_kg) / track.sleeper_spacing_m
-    )
+    m_track = float(track.mass_on_deck_kg_m)
     masses = case.bridge.per_span("mass")
     if min(masses) <= m_track:
         raise located(

@@ -37,6 +37,7 @@ from eurocheck.structure.beam import BeamModel, element_mass, element_stiffness
 from eurocheck.track.system import (
     RunningBeam,
     TrackBridgeSystem,
+    add_bridge_beam,
     bridge_reference_frequencies,
     rayleigh_coefficients,
 )
@@ -111,6 +112,14 @@ class BallastedTrack:
     @property
     def rail_ei_nm2(self) -> float:
         return self.rail_e_pa * self.rail_i_m4
+
+    @property
+    def mass_on_deck_kg_m(self) -> float:
+        """Mass per length this track model carries on the deck: rails, sleepers and ballast
+        [kg/m] (the part of ``bridge.mass`` the TTBI model represents itself)."""
+        return self.rail_mass_kg_m + (self.sleeper_mass_kg + self.ballast_mass_kg) / (
+            self.sleeper_spacing_m
+        )
 
     @property
     def support_stiffness_n_m(self) -> float:
@@ -256,12 +265,7 @@ def build_ballasted_system(
         Nm = sp.csr_matrix((nval, (nrow, ncol)), shape=(sl_on.size, n))
         NtN = (Nm.T @ Nm).tocoo()
         add("M", NtN.row, NtN.col, track.ballast_mass_kg * NtN.data)
-    # Bridge beam with its Rayleigh damping (bare-beam M and K, as TTB-2D).
-    Kb, Mb = bridge.K.tocoo(), bridge.M.tocoo()
-    add("K", i_b0 + Kb.row, i_b0 + Kb.col, Kb.data)
-    add("M", i_b0 + Mb.row, i_b0 + Mb.col, Mb.data)
-    add("C", i_b0 + Kb.row, i_b0 + Kb.col, b_b * Kb.data)
-    add("C", i_b0 + Mb.row, i_b0 + Mb.col, a_b * Mb.data)
+    add_bridge_beam(add, bridge, i_b0, a_b, b_b)
 
     mats = {
         w: sp.coo_matrix(

@@ -52,6 +52,7 @@ from eurocheck.track.ballasted import BallastedTrack, build_ballasted_system
 from eurocheck.track.system import (
     RunningBeam,
     TrackBridgeSystem,
+    add_bridge_beam,
     bridge_reference_frequencies,
     rayleigh_coefficients,
 )
@@ -164,6 +165,12 @@ class SlabTrack:
     @property
     def slab_ei_nm2(self) -> float:
         return self.slab_e_pa * self.slab_i_m4
+
+    @property
+    def mass_on_deck_kg_m(self) -> float:
+        """Mass per length this track model carries on the deck: rails and slab [kg/m] (the
+        part of ``bridge.mass`` the TTBI model represents itself)."""
+        return self.rail_mass_kg_m + self.slab_mass_kg_m
 
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(4)
@@ -293,11 +300,7 @@ def build_slab_system(
         DtWD = (D.T @ sp.diags(wk) @ D).tocoo()
         add(which, DtWD.row, DtWD.col, DtWD.data)
 
-    Kb, Mb = bridge.K.tocoo(), bridge.M.tocoo()
-    add("K", i_b0 + Kb.row, i_b0 + Kb.col, Kb.data)
-    add("M", i_b0 + Mb.row, i_b0 + Mb.col, Mb.data)
-    add("C", i_b0 + Kb.row, i_b0 + Kb.col, b_b * Kb.data)
-    add("C", i_b0 + Mb.row, i_b0 + Mb.col, a_b * Mb.data)
+    add_bridge_beam(add, bridge, i_b0, a_b, b_b)
 
     mats = {}
     for w, parts in trip.items():

@@ -10,6 +10,7 @@ constrained.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,10 +23,28 @@ from eurocheck.structure.modal import modal_analysis
 __all__ = [
     "RunningBeam",
     "TrackBridgeSystem",
+    "add_bridge_beam",
     "bare_bridge_system",
     "bridge_reference_frequencies",
     "rayleigh_coefficients",
 ]
+
+
+def add_bridge_beam(
+    add: Callable[[str, np.ndarray, np.ndarray, np.ndarray], None],
+    bridge: BeamModel,
+    first_dof: int,
+    alpha: float,
+    beta: float,
+) -> None:
+    """Add the bare bridge beam's M and K, and its Rayleigh damping ``alpha M + beta K`` (as
+    TTB-2D), to a track–bridge system assembled as triplets: ``add(which, rows, cols, values)``
+    with ``which`` one of ``"M"``, ``"C"``, ``"K"``; the bridge DOFs start at ``first_dof``."""
+    Kb, Mb = bridge.K.tocoo(), bridge.M.tocoo()
+    add("K", first_dof + Kb.row, first_dof + Kb.col, Kb.data)
+    add("M", first_dof + Mb.row, first_dof + Mb.col, Mb.data)
+    add("C", first_dof + Kb.row, first_dof + Kb.col, beta * Kb.data)
+    add("C", first_dof + Mb.row, first_dof + Mb.col, alpha * Mb.data)
 
 
 def rayleigh_coefficients(zeta: float, f1_hz: float, f2_hz: float) -> tuple[float, float]:
