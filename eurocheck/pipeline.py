@@ -258,11 +258,12 @@ def _run(
         _check_time_step(case, bridge, speeds, located)
         ttbi = _ttbi_plan(case, rs, bridge, trains, path.parent, located)
     with clock("solve"):
-        responses = _solve(case, rs, bridge, trains, speeds, resonances, jobs, progress, ttbi)
+        zeta = _zeta(case, rs)
+        responses = _solve(case, rs, bridge, trains, speeds, resonances, zeta, jobs, progress, ttbi)
     with clock("checks"):
         il = _influence(case, bridge.beam)
         static = _static(case, rs, il)
-        context = _check_context(case, rs, bridge, static)
+        context = _check_context(case, rs, bridge, static, damping_source=zeta[1])
         if ttbi is not None and ttbi.irregularity is not None:
             context.irregularity = ttbi.irregularity
         findings = checks.evaluate_checks(context, responses, rs)
@@ -491,12 +492,15 @@ def _solve(
     trains: Sequence[Train],
     speeds: np.ndarray,
     resonances: list[dict[str, Any]],
+    structural_damping: tuple[float, str],
     jobs: int,
     progress: Progress | None,
     ttbi: TTBIPlan | None = None,
 ) -> list[Response]:
-    """One response per model of the case: moving force (with or without Δζ), TTBI."""
-    zeta, zeta_source = _zeta(case, rs)
+    """One response per model of the case: moving force (with or without Δζ), TTBI.
+
+    ``structural_damping`` is the damping ratio and where it came from (:func:`_zeta`)."""
+    zeta, zeta_source = structural_damping
     responses = []
     for model in case.analysis.models:
         if model == "ttbi":
@@ -580,10 +584,13 @@ def _solve_ttbi(
 
 
 def _check_context(
-    case: Case, rs: RuleSet, bridge: BridgeModel, static: dict[str, StaticEffects]
+    case: Case,
+    rs: RuleSet,
+    bridge: BridgeModel,
+    static: dict[str, StaticEffects],
+    damping_source: str,
 ) -> CheckContext:
     """What the checks need to know of the case beyond the responses."""
-    _, zeta_source = _zeta(case, rs)
     return CheckContext(
         spans_m=list(case.bridge.spans),
         continuous=case.bridge.is_continuous,
@@ -598,7 +605,7 @@ def _check_context(
         torsional_frequency_hz=case.bridge.torsional_frequency,
         simple_structure=case.bridge.simple_structure,
         l_phi_m=case.bridge.determinant_length,
-        damping_source=zeta_source,
+        damping_source=damping_source,
         static_effects=static,
         figure_a23_table=_figure_a23(case),
     )
