@@ -29,7 +29,6 @@ Moment, shear and end rotation are not recovered from the TTBI model (NaN).
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -221,7 +220,6 @@ def solve_ttbi_sweep(
     progress
         ``progress(done, total)`` after each passage.
     """
-    t0 = time.perf_counter()
     speeds = np.atleast_1d(np.asarray(speeds_ms, dtype=float))
     pts = np.asarray(points_m, dtype=float)
     f_c = float(modes.cutoff_hz)
@@ -349,7 +347,6 @@ def solve_ttbi_sweep(
         "trains": facts,
         "contact_tension": tension,
         "static_deflection": "static wheel loads crawling over the bare deck (FE influence lines)",
-        "wall_s": time.perf_counter() - t0,
     }
     damping = {"zeta": float(zeta), "rayleigh": "bridge damping at its first two bending modes"}
     nan = np.full((len(per_point), pts.size), np.nan)  # TTBI gives no section forces

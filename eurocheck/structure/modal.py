@@ -9,6 +9,7 @@ sparse matrices, never forming a dense n × n matrix.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
@@ -22,6 +23,7 @@ __all__ = [
     "DENSE_LIMIT",
     "MIN_FUNDAMENTAL_HZ",
     "fe_mode_vectors",
+    "lowest_eigenpairs",
     "make_modes",
     "mechanism_problem",
     "modal_analysis",
@@ -40,6 +42,18 @@ CUTOFF_RTOL = 1e-6
 #: is not a bridge but a mechanism (a free or nearly free support: pinned + 0 N/m gives
 #: 0 Hz, pinned + 1 N/m gives 0.0004 Hz and a deflection of 1e9 m under LM71).
 MIN_FUNDAMENTAL_HZ = 0.5
+
+
+def lowest_eigenpairs(K: Any, M: Any, k: int, *, sigma: float = -1.0, vectors: bool = True) -> Any:
+    """The ``k`` eigenvalues of ``K x = λ M x`` nearest ``sigma`` (shift-invert Lanczos on the
+    sparse matrices), and their vectors unless ``vectors`` is False, in ARPACK's order.
+
+    ARPACK starts from a random vector unless it is given one, which made the same case give
+    results differing in the last digits from run to run; the start vector here is fixed (all
+    ones), so a case gives the same numbers every time.
+    """
+    v0 = np.ones(K.shape[0])
+    return spla.eigsh(K, k=k, M=M, sigma=sigma, which="LM", v0=v0, return_eigenvectors=vectors)
 
 
 def _eig(
@@ -73,7 +87,7 @@ def _eig(
     sigma = -1.0  # below the spectrum: K - sigma M is positive definite even for mechanisms
     while True:
         k = min(k, n - 1)
-        w2, v = spla.eigsh(beam.K, k=k, M=beam.M, sigma=sigma, which="LM")
+        w2, v = lowest_eigenpairs(beam.K, beam.M, k, sigma=sigma)
         order = np.argsort(w2)
         w2, v = w2[order], v[:, order]
         enough = w2.size >= n_min and (w2_max is None or w2[-1] > w2_tol)

@@ -48,6 +48,7 @@ from eurocheck.structure.beam import (
     element_stiffness,
     hermite,
 )
+from eurocheck.structure.modal import lowest_eigenpairs
 from eurocheck.track.ballasted import BallastedTrack, build_ballasted_system
 from eurocheck.track.system import (
     RunningBeam,
@@ -369,7 +370,7 @@ def loaded_track_frequency_hz(track, mass_kg: float, x_from_end_m: float = 30.0)
     j = int(np.argmin(np.abs(S.rail.x_m - x)))
     M = S.M.tolil()
     M[2 * j, 2 * j] += mass_kg
-    w2 = spla.eigsh(S.K.tocsc(), k=1, M=M.tocsc(), sigma=0.0, which="LM", return_eigenvectors=False)
+    w2 = lowest_eigenpairs(S.K.tocsc(), M.tocsc(), 1, sigma=0.0, vectors=False)
     return float(np.sqrt(w2[0]) / (2 * math.pi))
 
 

@@ -15,10 +15,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from eurocheck.structure.beam import BeamModel
-from eurocheck.structure.modal import modal_analysis
+from eurocheck.structure.modal import lowest_eigenpairs, modal_analysis
 
 __all__ = [
     "RunningBeam",
@@ -69,7 +68,7 @@ def bridge_reference_frequencies(bridge: BeamModel) -> tuple[float, float]:
         return float(f[0]), float(f[1])
     # Shift-invert Lanczos on the sparse matrices: a few ms, where the dense generalised
     # eigensolver of modal_analysis takes seconds on a busy multi-threaded BLAS.
-    w2 = spla.eigsh(bridge.K, k=2, M=bridge.M, sigma=-1.0, which="LM", return_eigenvectors=False)
+    w2 = lowest_eigenpairs(bridge.K, bridge.M, 2, vectors=False)
     f = np.sqrt(np.maximum(np.sort(w2), 0.0)) / (2 * math.pi)
     return float(f[0]), float(f[1])
 
