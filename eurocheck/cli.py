@@ -106,12 +106,12 @@ def run_cmd(
         out_dir = check_out_dir(case, out)  # never start an analysis whose outputs can't land
         with ProgressBar(err, quiet, "passages", delay_s=1.0) as bar:
             run = run_case(case, case=loaded, jobs=jobs, progress=bar.update if bar else None)
-        t_written = time.perf_counter()
+        t_outputs = time.perf_counter()
         written = write_outputs(run, out_dir, wanted)
         if timings:
             split = {"import": t_imported - IMPORTED_AT - t_load, **run.timings}
             split["case + rules"] = split.get("case + rules", 0.0) + t_load
-            split["outputs"] = time.perf_counter() - t_written
+            split["outputs"] = time.perf_counter() - t_outputs
             split["total"] = time.perf_counter() - IMPORTED_AT
             err.print(
                 "timings: " + json.dumps({k: round(v, 4) for k, v in split.items()}),
