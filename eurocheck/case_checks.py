@@ -361,7 +361,9 @@ def _model_size(doc: dict, add) -> None:
             f"{shortest / MIN_INTERVALS_PER_SPAN:.4g} m (default: ≤ L/20 and ≤ 0.5 m)",
         )
         return
-    points = 1 + sum(max(1, math.ceil(s / (spacing or min(s / 20.0, 0.5)) - 1e-9)) for s in spans)
+    from eurocheck.structure.beam import deck_point_count
+
+    points = deck_point_count(spans, spacing)
     if points > MAX_DECK_POINTS:
         where = ("analysis", "deck_point_spacing") if spacing else ("bridge", "spans")
         add(

@@ -51,7 +51,13 @@ from eurocheck.solvers.moving_force import DT_TOLERANCE, solve_moving_force, tim
 from eurocheck.solvers.speeds import resonant_speeds, speed_grid
 from eurocheck.structure.beam import USER_ELEMENTS_PER_HALF_WAVE as USER_EL_PER_HW
 from eurocheck.structure.beam import USER_POINTS_PER_HALF_WAVE as USER_PTS_PER_HW
-from eurocheck.structure.beam import BeamModel, MechanismError, Support, build_beam
+from eurocheck.structure.beam import (
+    BeamModel,
+    MechanismError,
+    Support,
+    build_beam,
+    deck_point_positions,
+)
 from eurocheck.structure.influence import InfluenceLines, influence_lines
 from eurocheck.structure.modal import mechanism_problem, modal_analysis
 from eurocheck.trains.catalogue import resolve_trains
@@ -143,14 +149,7 @@ def build_bridge(case: Case, max_frequency_hz: float | None = None) -> BeamModel
 
 def deck_points(case: Case) -> np.ndarray:
     """Output points: every span divided evenly at ≤ the requested spacing (default ≤ L/20, ≤ 0.5 m)."""
-    pts = [0.0]
-    x0 = 0.0
-    for span in case.bridge.spans:
-        spacing = case.analysis.deck_point_spacing or min(span / 20.0, 0.5)
-        n = max(1, math.ceil(span / spacing - 1e-9))
-        pts.extend(x0 + span * np.arange(1, n + 1) / n)
-        x0 += span
-    return np.asarray(pts)
+    return deck_point_positions(case.bridge.spans, case.analysis.deck_point_spacing)
 
 
 # --------------------------------------------------------------------------- the run

@@ -49,6 +49,8 @@ __all__ = [
     "MechanismError",
     "Support",
     "build_beam",
+    "deck_point_count",
+    "deck_point_positions",
     "element_mass",
     "element_stiffness",
     "hermite",
@@ -484,6 +486,30 @@ def build_beam(
         element_dof_table=None if continuous else dofs,
         hinge_nodes=hinge_nodes,
     )
+
+
+def _span_divisions(span_m: float, spacing_m: float | None) -> int:
+    """Intervals of one span at <= ``spacing_m`` (default <= span / 20 and <= 0.5 m)."""
+    spacing = spacing_m or min(span_m / 20.0, 0.5)
+    return max(1, math.ceil(span_m / spacing - 1e-9))
+
+
+def deck_point_count(spans_m: Sequence[float], spacing_m: float | None = None) -> int:
+    """How many points :func:`deck_point_positions` gives, without building them (the input
+    checks bound it before any array is made)."""
+    return 1 + sum(_span_divisions(span, spacing_m) for span in spans_m)
+
+
+def deck_point_positions(spans_m: Sequence[float], spacing_m: float | None = None) -> np.ndarray:
+    """The output points of a case: every span divided evenly at <= ``spacing_m`` (default
+    <= span / 20 and <= 0.5 m), the supports included [m from the start of the deck]."""
+    pts = [0.0]
+    x0 = 0.0
+    for span in spans_m:
+        n = _span_divisions(span, spacing_m)
+        pts.extend(x0 + span * np.arange(1, n + 1) / n)
+        x0 += span
+    return np.asarray(pts)
 
 
 def default_points(beam: BeamModel, max_spacing_m: float = 0.5, per_span: int = 20) -> np.ndarray:
