@@ -82,3 +82,18 @@ def test_a_json_csv_run_imports_no_plotting_or_pdf_library(tmp_path):
     assert (tmp_path / "o" / "results.json").is_file()
     assert "eurocheck.solvers" in loaded  # the probe really ran the analysis
     assert not [m for m in ("matplotlib", "weasyprint", "eurocheck.report") if m in loaded]
+
+
+def test_a_numba_moving_force_run_imports_neither_scipy_signal_nor_optimize(tmp_path):
+    """With numba (the ``fast`` extra, which CI installs) the moving-force run, its governing
+    time histories included, needs neither ``scipy.signal`` (0.5 s to import) nor
+    ``scipy.optimize`` (0.2 s; only vehicle tuning and TTBI track set-up use it)."""
+    pytest.importorskip("numba")
+    case = (ROOT / "examples" / "simply-supported-20m.yaml").read_text()
+    case = case.replace("step: 5 km/h}", "step: 40 km/h, refine: false}")
+    path = tmp_path / "c.yaml"
+    path.write_text(case)
+    loaded = loaded_by(str(path), "--out", str(tmp_path / "o"), "--format", "json,csv", "-q")
+    assert (tmp_path / "o" / "results.json").is_file()
+    assert "eurocheck.solvers._kernels" in loaded
+    assert not [m for m in ("scipy.signal", "scipy.optimize") if m in loaded]

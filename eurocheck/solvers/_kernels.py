@@ -22,8 +22,8 @@ Output layout per passage (``N_OUT`` columns): see ``OUT_*`` indices.
 Running: :class:`TrainPassages` splits one train's speeds into batches fixed by the inputs
 alone; the batches may run on threads in any order (the numba kernels are ``nogil``, each batch
 writes only its own rows), so a parallel run gives the serial run's numbers bit for bit.
-``scipy.signal`` is imported only by :func:`modal_histories` (the numpy path and the time
-histories), so a numba sweep without histories never loads it.
+``scipy.signal`` is imported only by the numpy path (:func:`second_order_filter`), so a numba
+run never loads it.
 """
 
 from __future__ import annotations
@@ -97,10 +97,7 @@ def transfer(phi: np.ndarray, b0: np.ndarray, b1: np.ndarray, cvec: np.ndarray, 
 
 
 def modal_histories(g_tab, dg, v, dt, n_steps, phi, b0, b1, w2, c2):
-    """q, q'' (n_steps+1, m) and F for one passage (numpy/scipy: ``lfilter`` per mode)."""
-    import scipy.signal as ss  # here, not at the top: 1 s to import, and a numba run needs it
-    # only for the governing time histories
-
+    """q, q'' (n_steps+1, m) and F for one passage (a second-order filter per mode)."""
     n = np.arange(n_steps + 1)
     s = v * dt * n
     grid = dg * np.arange(g_tab.shape[0])
@@ -114,9 +111,22 @@ def modal_histories(g_tab, dg, v, dt, n_steps, phi, b0, b1, w2, c2):
         bq, a = transfer(phi[j], b0[j], b1[j], np.array([1.0, 0.0]), 0.0)
         ba, _ = transfer(phi[j], b0[j], b1[j], np.array([-w2[j], -c2[j]]), 1.0)
         # x_0 = 0 with F_{-1} = F_0 = 0 (first axle on a support) -> zero initial state
-        q[:, j] = ss.lfilter(bq, a, F[:, j])
-        qdd[:, j] = ss.lfilter(ba, a, F[:, j])
+        q[:, j] = second_order_filter(bq, a, F[:, j])
+        qdd[:, j] = second_order_filter(ba, a, F[:, j])
     return s, F, q, qdd
+
+
+def second_order_filter(b: np.ndarray, a: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """y of the filter (b, a), a[0] = 1, three coefficients each, from a zero state.
+
+    With numba, the transposed direct form II of ``scipy.signal.lfilter``, operation for
+    operation (the same numbers, bit for bit; a test compares them), so that a numba run need not
+    import ``scipy.signal`` (0.5 s) for its governing time histories; without, ``lfilter``."""
+    if HAVE_NUMBA:
+        return _filter2_numba(b, a, x)
+    import scipy.signal as ss  # 0.5 s to import: only on the numpy path
+
+    return ss.lfilter(b, a, x)
 
 
 def interp_rows(tab: np.ndarray, dg: float, s: np.ndarray) -> np.ndarray:
@@ -290,6 +300,19 @@ BATCH = 64
 BATCH_SPREAD = 1.5
 
 if HAVE_NUMBA:
+
+    @numba.njit(cache=True, nogil=True)
+    def _filter2_numba(b, a, x):  # pragma: no cover - compiled
+        y = np.empty_like(x)
+        z0 = 0.0
+        z1 = 0.0
+        for k in range(x.size):
+            xn = x[k]
+            yn = z0 + b[0] * xn
+            z0 = z1 + xn * b[1] - yn * a[1]
+            z1 = xn * b[2] - yn * a[2]
+            y[k] = yn
+        return y
 
     @numba.njit(cache=True, nogil=True)
     def _window(

@@ -35,7 +35,6 @@ from pathlib import Path
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.optimize import fsolve
 
 __all__ = [
     "GRAVITY_M_S2",
@@ -834,6 +833,8 @@ def tune_bogie_vehicle(
         f = natural_frequencies_hz(build(x))
         got = np.array([f[0], f[1], 0.5 * (f[2] + f[3]), 0.5 * (f[4] + f[5])])
         return got / target - 1
+
+    from scipy.optimize import fsolve  # 0.2 s to import: only where a vehicle is tuned
 
     x, _, _, msg = fsolve(resid, x0, full_output=True, xtol=1e-10)
     if np.abs(resid(x)).max() > 1e-6:
