@@ -8,9 +8,11 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
 import time
 from pathlib import Path
+from typing import NoReturn
 
 import click
 
@@ -145,7 +147,7 @@ def run_cmd(
         sys.exit(2)
     if not quiet:
         _summary(err, run, written, time.perf_counter() - start)
-    sys.exit(run.exit_status)
+    _finish(run.exit_status)
 
 
 def _env_debug() -> bool:
@@ -284,5 +286,29 @@ from eurocheck.study.cli import study_cmd  # noqa: E402  (the command module imp
 main.add_command(study_cmd)
 
 
-if __name__ == "__main__":  # pragma: no cover
+_EXIT_WITHOUT_TEARDOWN = False
+
+
+def _finish(status: int) -> NoReturn:
+    """End a completed run with ``status``.
+
+    From the installed command (:func:`entry`), every output is written and closed by now, so
+    the process ends at once (``os._exit`` after flushing the terminal streams): the interpreter's
+    teardown of numpy, pandas, pint, scipy and numba objects takes 0.3–0.5 s and does nothing a
+    user needs. In-process callers (tests, notebooks) get the usual ``SystemExit``."""
+    if _EXIT_WITHOUT_TEARDOWN:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)
+    sys.exit(status)
+
+
+def entry() -> None:
+    """The console script ``eurocheck`` (and ``python -m eurocheck.cli``)."""
+    global _EXIT_WITHOUT_TEARDOWN
+    _EXIT_WITHOUT_TEARDOWN = True
     main()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    entry()
