@@ -73,7 +73,7 @@ from eurocheck.structure.beam import (
 from eurocheck.structure.influence import InfluenceLines, influence_lines
 from eurocheck.structure.modal import mechanism_problem, modal_analysis
 from eurocheck.trains.catalogue import resolve_trains
-from eurocheck.trains.static_models import static_envelope
+from eurocheck.trains.static_models import static_envelope, static_envelope_along_deck
 from eurocheck.trains.train import Train
 
 __all__ = ["OUTPUT_FILES", "Run", "RunError", "check_out_dir", "run_case", "write_outputs"]
@@ -938,8 +938,11 @@ def _now() -> str:
     return when.isoformat()
 
 
-def _software() -> dict[str, str]:
-    out = {"python": platform.python_version(), "eurocheck": __version__}
+@functools.lru_cache(maxsize=1)
+def _installed_versions() -> tuple[tuple[str, str], ...]:
+    """Versions of the libraries the results depend on (read once per process: the package
+    metadata lookups took 25 ms of every run)."""
+    out = []
     for name in (
         "numpy",
         "scipy",
@@ -952,10 +955,18 @@ def _software() -> dict[str, str]:
         "numba",
     ):
         try:
-            out[name] = metadata.version(name)
+            out.append((name, metadata.version(name)))
         except metadata.PackageNotFoundError:
             pass
-    return out
+    return tuple(out)
+
+
+def _software() -> dict[str, str]:
+    return {
+        "python": platform.python_version(),
+        "eurocheck": __version__,
+        **dict(_installed_versions()),
+    }
 
 
 @dataclass(frozen=True)
@@ -981,23 +992,10 @@ def _along_deck(
         if r.point_envelopes is not None:
             out[r.model] = {k: v.tolist() for k, v in r.point_envelopes.along_deck().items()}
     points = il.points_m
-    rows = []
-    for p in range(points.size):
-        one = dataclasses.replace(
-            il,
-            points_m=il.points_m[[p]],
-            **{k: getattr(il, k)[:, [p]] for k in ("deflection", "moment", "moment_left")},
-            **{k: getattr(il, k)[:, [p]] for k in ("shear", "shear_left")},
-        )
-        s = static_envelope(one, "LM71", rs, [case.bridge.length_m], alpha=1.0)
-        rows.append([s.deflection_max_m[0], s.moment_max_nm, s.moment_min_nm, s.shear_max_n])
-    a = np.array(rows, dtype=float).reshape(-1, 4)
+    lm71 = static_envelope_along_deck(il, "LM71", rs, alpha=1.0)
     out["LM71"] = {
         "x_m": points.tolist(),
-        "deflection_max_m": a[:, 0].tolist(),
-        "moment_max_nm": a[:, 1].tolist(),
-        "moment_min_nm": a[:, 2].tolist(),
-        "shear_max_n": a[:, 3].tolist(),
+        **{k: v.tolist() for k, v in lm71.items()},
         "notes": "static, unfactored (no dynamic factor, alpha = 1)",
     }
     return out

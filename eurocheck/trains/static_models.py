@@ -36,6 +36,7 @@ __all__ = [
     "InfluenceLinesLike",
     "lm71_effects",
     "static_envelope",
+    "static_envelope_along_deck",
     "train_static_envelope",
 ]
 
@@ -372,6 +373,47 @@ def _alpha_factor(ruleset: Mapping, load_model: str, alpha: float) -> tuple[floa
     return 1.0, f"alpha not applied to {load_model} ({rule.standard} {rule.clause})"
 
 
+def _load_model(load_model: str, ruleset: Mapping, alpha: float):
+    """(name, placement factory of the load grid, notes) of LM71, SW/0 or SW/2 as the rules
+    give them (EN 1991-2 6.3.2, 6.3.3), α applied to the models the rules name."""
+    key = str(load_model).strip().upper().replace(" ", "")
+    key = {"LM71": "LM71", "SW/0": "SW/0", "SW0": "SW/0", "SW/2": "SW/2", "SW2": "SW/2"}.get(key)
+    if key is None:
+        raise ValueError(f"unknown static load model {load_model!r}; use LM71, SW/0 or SW/2")
+    rule = ruleset[LOAD_MODEL_RULES[key]]
+    factor, alpha_note = _alpha_factor(ruleset, key, alpha)
+    if key == "LM71":
+        q_axle = rule.param("Q_vk") * factor
+        n = round(rule.param("axle_count"))
+        spacing = rule.param("axle_spacing")
+        q = rule.param("q_vk") * factor
+        gap = rule.param("q_gap")
+
+        def placement(x):
+            return _LM71(x, q_axle, n, spacing, q, gap)
+
+        p = rule.params
+        notes = (
+            f"{key} ({rule.standard} {rule.clause}): {n} x {p['Q_vk'].text} at "
+            f"{p['axle_spacing'].text}, {p['q_vk'].text} from {p['q_gap'].text} beyond the outer "
+            f"axles on the unfavourable parts of each influence line; {alpha_note}"
+        )
+    else:
+        q = rule.param("q_vk") * factor
+        a, c = rule.param("a"), rule.param("c")
+
+        def placement(x):
+            return _SW(x, q, a, c)
+
+        p = rule.params
+        notes = (
+            f"{key} ({rule.standard} {rule.clause}): two blocks of {p['q_vk'].text} over "
+            f"a = {p['a'].text} with a gap c = {p['c'].text}, most unfavourable position; "
+            f"{alpha_note}"
+        )
+    return key, placement, notes
+
+
 def static_envelope(
     il: InfluenceLinesLike,
     load_model: str,
@@ -411,42 +453,42 @@ def static_envelope(
         Unfactored by Φ; deflections [m] downward positive, moments [N·m], shear [N], rotation
         [rad].
     """
-    key = str(load_model).strip().upper().replace(" ", "")
-    key = {"LM71": "LM71", "SW/0": "SW/0", "SW0": "SW/0", "SW/2": "SW/2", "SW2": "SW/2"}.get(key)
-    if key is None:
-        raise ValueError(f"unknown static load model {load_model!r}; use LM71, SW/0 or SW/2")
-    rule = ruleset[LOAD_MODEL_RULES[key]]
-    factor, alpha_note = _alpha_factor(ruleset, key, alpha)
-    if key == "LM71":
-        q_axle = rule.param("Q_vk") * factor
-        n = round(rule.param("axle_count"))
-        spacing = rule.param("axle_spacing")
-        q = rule.param("q_vk") * factor
-        gap = rule.param("q_gap")
-
-        def placement(x):
-            return _LM71(x, q_axle, n, spacing, q, gap)
-
-        p = rule.params
-        notes = (
-            f"{key} ({rule.standard} {rule.clause}): {n} x {p['Q_vk'].text} at "
-            f"{p['axle_spacing'].text}, {p['q_vk'].text} from {p['q_gap'].text} beyond the outer "
-            f"axles on the unfavourable parts of each influence line; {alpha_note}"
-        )
-    else:
-        q = rule.param("q_vk") * factor
-        a, c = rule.param("a"), rule.param("c")
-
-        def placement(x):
-            return _SW(x, q, a, c)
-
-        p = rule.params
-        notes = (
-            f"{key} ({rule.standard} {rule.clause}): two blocks of {p['q_vk'].text} over "
-            f"a = {p['a'].text} with a gap c = {p['c'].text}, most unfavourable position; "
-            f"{alpha_note}"
-        )
+    key, placement, notes = _load_model(load_model, ruleset, alpha)
     return _effects(il, spans_m, placement, key, notes)
+
+
+def static_envelope_along_deck(
+    il: InfluenceLinesLike, load_model: str, ruleset: Mapping, alpha: float = 1.0
+) -> dict[str, np.ndarray]:
+    """At every point of ``il``, the static effects of ``load_model`` in its most unfavourable
+    position for that point (EN 1991-2 6.3.2 / 6.3.3, as :func:`static_envelope`).
+
+    One placement of the load model serves every point (its interpolation matrices depend on
+    the load grid only), and each point's values are those :func:`static_envelope` gives for
+    the influence lines of that point alone.
+
+    Returns
+    -------
+    dict
+        Arrays over the points: ``deflection_max_m`` (downward, >= 0), ``moment_max_nm``
+        (>= 0), ``moment_min_nm`` (<= 0), ``shear_max_n`` (the larger magnitude of both
+        senses and both sides of the point) [m, N·m, N].
+    """
+    _, placement, _ = _load_model(load_model, ruleset, alpha)
+    x, g, sl = _stack(il)
+    emax, emin = placement(x).extremes(g)
+    n = np.asarray(il.points_m).size
+
+    def per_point(a: np.ndarray) -> np.ndarray:
+        return a.reshape(-1, n)  # (sides, points): right then left of each point
+
+    shear = np.vstack([per_point(emax[sl[2]]), -per_point(emin[sl[2]])])
+    return {
+        "deflection_max_m": np.maximum(emax[sl[0]], 0.0),
+        "moment_max_nm": np.maximum(per_point(emax[sl[1]]).max(axis=0), 0.0),
+        "moment_min_nm": np.minimum(per_point(emin[sl[1]]).min(axis=0), 0.0),
+        "shear_max_n": shear.max(axis=0),
+    }
 
 
 def lm71_effects(

@@ -17,6 +17,7 @@ from eurocheck.trains.static_models import (
     InfluenceArrays,
     lm71_effects,
     static_envelope,
+    static_envelope_along_deck,
     train_static_envelope,
 )
 
@@ -297,3 +298,32 @@ def test_with_fe_influence_lines(rules):
     ref = float((q * (mb_udl(s, s + a) + mb_udl(s + a + c, s + 2 * a + c))).min())
     fx = static_envelope(il, "SW/2", rules, [L1, L2])
     assert fx.moment_min_nm == pytest.approx(ref, rel=1e-5)
+
+
+@pytest.mark.parametrize("model", ["LM71", "SW/2"])
+def test_along_deck_is_each_point_on_its_own(rules, model):
+    """The envelope along the deck (one load placement for every point) equals, bit for bit,
+    :func:`static_envelope` of each point's influence lines alone (the report's LM71 envelope
+    was computed point by point before), on the two-span FE beam with supports among the
+    points (jumps of the shear there)."""
+    import dataclasses
+
+    from eurocheck import structure
+
+    pin = structure.Support.pinned
+    beam = structure.build_beam([L1, L2], [EI], [1.0e4], [pin(), pin(), pin()])
+    pts = np.linspace(0.0, L1 + L2, 25)
+    il = structure.influence_lines(beam, np.linspace(0.0, L1 + L2, 601), pts)
+    along = static_envelope_along_deck(il, model, rules)
+    for p in range(pts.size):
+        one = dataclasses.replace(
+            il,
+            points_m=pts[[p]],
+            **{k: getattr(il, k)[:, [p]] for k in ("deflection", "moment", "moment_left")},
+            **{k: getattr(il, k)[:, [p]] for k in ("shear", "shear_left")},
+        )
+        s = static_envelope(one, model, rules, [L1 + L2])
+        assert along["deflection_max_m"][p] == s.deflection_max_m[0]
+        assert along["moment_max_nm"][p] == s.moment_max_nm
+        assert along["moment_min_nm"][p] == s.moment_min_nm
+        assert along["shear_max_n"][p] == s.shear_max_n
