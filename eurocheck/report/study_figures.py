@@ -58,6 +58,12 @@ def _groups(df: pd.DataFrame, others: Sequence[str]) -> list[tuple[str, pd.DataF
     return out
 
 
+def _line(g: pd.DataFrame, x: str, j: int) -> str:
+    """Line style of series ``j``: none where the series has two points at one x (cells that
+    differ in a key without a series of its own), which a line would join in a zigzag."""
+    return "none" if g[x].duplicated().any() else LINESTYLES[j % len(LINESTYLES)]
+
+
 def acceleration_lines(
     ax: Any,
     ok: pd.DataFrame,
@@ -77,7 +83,7 @@ def acceleration_lines(
                 gm[f"{x_key}:si"],
                 gm[ACC],
                 marker=MARKERS[j % len(MARKERS)],
-                ls=LINESTYLES[j % len(LINESTYLES)],
+                ls=_line(gm, f"{x_key}:si", j),
                 color=MODEL_COLORS[models.index(model) % len(MODEL_COLORS)],
                 label=", ".join(x for x in ((names or {}).get(model, model), label) if x),
             )
@@ -105,7 +111,7 @@ def ratio_lines(ax: Any, comparison: pd.DataFrame, x_key: str, others: Sequence[
             g[f"{x_key}:si"],
             g["ratio"],
             marker=MARKERS[j % len(MARKERS)],
-            ls=LINESTYLES[j % len(LINESTYLES)],
+            ls=_line(g, f"{x_key}:si", j),
             color=MODEL_COLORS[1],
             label=label or "ratio",
         )

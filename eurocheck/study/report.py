@@ -90,6 +90,22 @@ class Conclusion:
 # ------------------------------------------------------------------------------- shared helpers
 
 
+#: A varied key with more values than this is no series of its own in the figures: in a zip
+#: study such a key moves with the others (a first frequency that depends on the span), and a
+#: marker per value would give one legend entry per cell. Its cells are drawn as points among
+#: the others; the table tells them apart.
+MAX_SERIES_VALUES = 4
+
+
+def series_keys(res: pd.DataFrame, grid: Grid, x_key: str | None) -> list[str]:
+    """The varied keys other than ``x_key`` that get a marker per value in the figures."""
+    return [
+        k
+        for k in grid.keys
+        if k != x_key and k in res and res[k].astype(str).nunique() <= MAX_SERIES_VALUES
+    ]
+
+
 def first_numeric_key(grid: Grid) -> str | None:
     """The first varied key whose values are numbers (the x axis of the study's figures)."""
     return next((k for k in grid.keys if grid.numeric.get(k)), None)
@@ -188,6 +204,12 @@ def _si_text(value: Any, key: str) -> str:
     return str(value)
 
 
+def breakable(key: str) -> str:
+    """A dotted case key that a narrow table column may break after its dots and underscores
+    (U+200B)."""
+    return key.replace(".", ".\u200b").replace("_", "_\u200b")
+
+
 def _table(summary: StudySummary, grid: Grid, models: Sequence[str]) -> dict[str, Any]:
     """Inputs (varied values as written, derived values in SI) and outputs per cell."""
     res = summary.results
@@ -196,14 +218,20 @@ def _table(summary: StudySummary, grid: Grid, models: Sequence[str]) -> dict[str
         ratio = dict(
             zip(summary.comparison["cell_index"], summary.comparison["ratio"], strict=True)
         )
+    eq, code = _per_cell(res, DZ_EQUIVALENT), _per_cell(res, DZ_613)
+    unsafe = res[UNSAFE].groupby(res["cell_index"]).first() if UNSAFE in res else None
+    damping = not eq.empty or not code.empty
     head = [
-        *grid.keys,
-        *(f"{k} (derived)" for k in grid.derived),
+        *map(breakable, grid.keys),
+        *(f"{breakable(k)} (derived)" for k in grid.derived),
         *(f"{_short(m)} peak deck acc. [m/s²]" for m in models),
     ]
     if ratio:
         head.append("ratio MF+Δζ / MF")
-    head += ["verdict", "status"]
+    if damping:
+        head += ["equivalent Δζ [%]", "Δζ eq. (6.13) [%]", "eq. (6.13) non-conservative"]
+    failed = bool((res["status"] == "error").any())
+    head += ["verdict", "status"] if failed else ["verdict"]
     rows = []
     for cell in grid.cells:
         g = res[res["cell_index"] == cell.index]
@@ -215,13 +243,20 @@ def _table(summary: StudySummary, grid: Grid, models: Sequence[str]) -> dict[str
             values.append(fmt(float(r[ACC])) if r is not None and r["status"] == "ok" else "—")
         if ratio:
             values.append(f"{ratio[cell.index]:.3f}" if cell.index in ratio else "—")
+        if damping:
+            for series in (eq, code):
+                v = series.get(cell.index)
+                values.append(f"{100 * v:.2f}" if v is not None and math.isfinite(v) else "—")
+            u = unsafe.get(cell.index) if unsafe is not None else None
+            values.append("—" if u is None or pd.isna(u) else ("yes" if bool(u) else "no"))
         statuses = set(g["status"])
         verdicts = [v for v in g.get("verdict", []) if isinstance(v, str)]
         values.append(verdicts[0] if verdicts else "—")
-        values.append("error" if "error" in statuses else "ok")
+        if failed:
+            values.append("error" if "error" in statuses else "ok")
         rows.append({"index": cell.index, "values": values, "error": "error" in statuses})
     n_in = len(grid.keys) + len(grid.derived)
-    return {"head": head, "rows": rows, "n_inputs": n_in}
+    return {"head": head, "rows": rows, "n_inputs": n_in, "damping": damping}
 
 
 def _failed(summary: StudySummary, grid: Grid) -> list[dict[str, Any]]:
@@ -495,14 +530,15 @@ def _figures(summary: StudySummary, grid: Grid, rs: RuleSet | None) -> dict[str,
     out: dict[str, Any] = {"acc": None, "ratio": None, "dz": None, "safety": None}
     out["notes"] = {}
     x_key = first_numeric_key(grid)
-    others = [k for k in grid.keys if k != x_key]
+    others = series_keys(res, grid, x_key)
     with F.style_context():
         if x_key is not None and not ok.empty:
             lim = deck_acc_limits(ok)
             out["acc"] = figs.add(
                 SF.deck_acceleration_study(ok, x_key, others, lim, axis_label(x_key), SHORT),
                 f"Peak deck acceleration (envelope over trains and speeds) against {x_key}, per "
-                "model (colour) and value of the other varied keys (marker)"
+                "model (colour)"
+                + (f" and value of {', '.join(others)} (marker)" if others else "")
                 + (
                     f"; dashed: the limit of EN 1990 A2.4.4.2.1(4)P, {' and '.join(f'{v:g}' for v in lim)} m/s²."
                     if lim
@@ -542,7 +578,7 @@ def _damping_figure(
         notes["dz"] = "No varied key is a single span length, so Δζ is not drawn against L."
         return None
     cells = res.drop_duplicates("cell_index").set_index("cell_index")
-    others = [k for k in grid.keys if k != L_key]
+    others = series_keys(res, grid, L_key)
     points = pd.DataFrame(
         {"L": cells.loc[eq.index, f"{L_key}:si"].astype(float), "equivalent": eq}
     ).join(cells.loc[eq.index, others])

@@ -251,6 +251,52 @@ def test_equivalent_damping_and_running_safety_sections(study, fixed_date):
     assert "no column equivalent_additional_damping" not in html
 
 
+def test_the_cell_table_holds_the_equivalent_damping_per_cell(study, fixed_date):
+    """The study's answer stands in its main table: equivalent Δζ and Δζ(6.13) per cell [%],
+    and the rows' verdict on eq. (6.13); the status column only where a cell failed."""
+    summary, grid, _ = study
+    s = with_ttbi_columns(summary)
+    judged = s.results.assign(
+        eq_6_13_non_conservative=s.results["cell_index"].map({0: True, 1: False})
+    )
+    table = build_study_context(dataclasses.replace(s, results=judged), grid)["table"]
+    head = table["head"]
+    i = head.index("equivalent Δζ [%]")
+    assert head[i : i + 3] == [
+        "equivalent Δζ [%]",
+        "Δζ eq. (6.13) [%]",
+        "eq. (6.13) non-conservative",
+    ]
+    assert head[-2:] == ["verdict", "status"]  # the tiny study has a failed cell
+    rows = {r["index"]: r["values"] for r in table["rows"]}
+    per_cell = judged.groupby("cell_index")[
+        ["equivalent_additional_damping", "additional_damping_eq_6_13"]
+    ].first()
+    for cell in (0, 1):
+        eq, code = per_cell.loc[cell]
+        assert rows[cell][i : i + 3] == [
+            f"{100 * eq:.2f}",
+            f"{100 * code:.2f}",
+            "yes" if cell == 0 else "no",
+        ]
+    assert rows[2][head.index("equivalent Δζ [%]")] == "—"  # the failed cell
+    assert all("\u200b" in h for h in head[: len(grid.keys)] if "." in h)  # may break at dots
+
+
+def test_a_key_with_a_value_per_cell_gets_no_series_of_its_own(study):
+    """In a zip study a key that moves with the x axis (a first frequency per span) would give
+    one legend entry per cell: only keys with at most MAX_SERIES_VALUES values are series."""
+    from eurocheck.study.report import MAX_SERIES_VALUES, series_keys
+
+    summary, grid, _ = study
+    res = summary.results
+    assert series_keys(res, grid, "bridge.spans") == ["analysis.modes"]  # 2 distinct values
+    assert series_keys(res, grid, "analysis.modes") == ["bridge.spans"]  # 3 distinct values
+    spread = res.assign(**{"analysis.modes": [f"v{i}" for i in range(len(res))]})
+    assert len(res) > MAX_SERIES_VALUES
+    assert series_keys(spread, grid, "bridge.spans") == []
+
+
 def test_without_weasyprint_the_study_stops_before_writing(tmp_path, monkeypatch, study):
     import sys
 

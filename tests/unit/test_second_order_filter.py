@@ -15,7 +15,11 @@ from eurocheck.solvers import _kernels as kern
 
 def test_equals_lfilter_bit_for_bit_on_modal_filters():
     rng = np.random.default_rng(7)
-    for omega, zeta in [(2 * np.pi * 3.0, 0.01), (2 * np.pi * 17.0, 0.02), (2 * np.pi * 45.0, 0.005)]:
+    for omega, zeta in [
+        (2 * np.pi * 3.0, 0.01),
+        (2 * np.pi * 17.0, 0.02),
+        (2 * np.pi * 45.0, 0.005),
+    ]:
         phi, b0, b1 = kern.recurrence(np.array([omega]), np.array([zeta]), 1e-3)
         b, a = kern.transfer(phi[0], b0[0], b1[0], np.array([1.0, 0.0]), 0.0)
         x = rng.normal(size=4000)
