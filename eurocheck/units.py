@@ -6,9 +6,31 @@ Kernels never see units. ``parse_quantity("35 GPa", "Pa")`` returns ``3.5e10``.
 from __future__ import annotations
 
 import math
+import sys
 from functools import lru_cache
 
-import pint
+
+def _import_pint():
+    """``import pint``, without the ``dask.base`` it imports whenever dask is installed.
+
+    pint looks for dask (``pint.compat``: ``find_spec("dask")``) to support dask arrays of
+    quantities, and then imports ``dask.base``: 0.2 s of every command where the ``cluster``
+    extra is installed. eurocheck gives pint floats and numpy arrays only, so dask is hidden
+    while pint is imported (a ``None`` entry in ``sys.modules`` makes ``find_spec`` answer
+    "absent") and the entry is removed at once, so that dask imports as usual afterwards. Where
+    dask is already imported nothing is hidden."""
+    hide = "dask" not in sys.modules
+    if hide:
+        sys.modules["dask"] = None  # type: ignore[assignment]
+    try:
+        import pint
+    finally:
+        if hide:
+            del sys.modules["dask"]
+    return pint
+
+
+pint = _import_pint()
 
 __all__ = [
     "AMBIGUOUS_UNITS",

@@ -1,8 +1,9 @@
 """Each command imports only what it uses (issue: whole-process speed).
 
 Checked in a fresh interpreter (a subprocess) through the command's own entry point. pint, which
-reads every case and rule file, imports ``dask.base`` itself whenever dask is installed (the
-``cluster`` extra), so ``dask`` as such is not listed; dask's array and distributed parts are.
+reads every case and rule file, would import ``dask.base`` itself whenever dask is installed (the
+``cluster`` extra, which the test extra includes); :mod:`eurocheck.units` hides dask from it, so
+dask is listed too.
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ NEVER_FOR_QUICK_COMMANDS = (
     "weasyprint",
     "pyarrow",
     "numba",
+    "dask",
     "dask.array",
     "distributed",
 )
@@ -81,7 +83,7 @@ def test_a_json_csv_run_imports_no_plotting_or_pdf_library(tmp_path):
     loaded = loaded_by(str(path), "--out", str(tmp_path / "o"), "--format", "json,csv", "-q")
     assert (tmp_path / "o" / "results.json").is_file()
     assert "eurocheck.solvers" in loaded  # the probe really ran the analysis
-    assert not [m for m in ("matplotlib", "weasyprint", "eurocheck.report") if m in loaded]
+    assert not [m for m in ("matplotlib", "weasyprint", "eurocheck.report", "dask") if m in loaded]
 
 
 def test_a_numba_moving_force_run_imports_neither_scipy_signal_nor_optimize(tmp_path):

@@ -29,7 +29,7 @@ import math
 import multiprocessing
 import time
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, CancelledError, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol, TypeVar
 
@@ -167,7 +167,6 @@ class DaskExecutor:
 
     def _cluster(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[tuple[T, R]]:
         from distributed import Client, KilledWorker, wait
-        from distributed.client import FutureCancelledError
 
         try:
             client = Client(self.address, timeout="20s")
@@ -196,8 +195,10 @@ class DaskExecutor:
                 f"a cell killed every Dask worker that ran it ({exc}); the finished cells are "
                 "in the store"
             ) from None
-        except (FutureCancelledError, OSError, TimeoutError) as exc:
-            # OSError includes distributed's CommClosedError (the scheduler's connection closed)
+        except (CancelledError, OSError, TimeoutError) as exc:
+            # OSError includes distributed's CommClosedError (the scheduler's connection closed);
+            # a lost scheduler cancels the futures: one (FutureCancelledError) or, from
+            # wait() or gather(), several at once (FuturesCancelledError), both CancelledError
             raise ExecutorError(
                 f"lost the Dask scheduler at {self.address} ({type(exc).__name__}: {exc}); "
                 "the finished cells are in the store, run the study again to resume"
