@@ -2,7 +2,10 @@
 
 Run::
 
-    python benchmarks/whole_process.py [--repeat 5] [--quick]
+    python benchmarks/whole_process.py [--repeat 5] [--quick] [--against OLD_TREE]
+
+``--against OLD_TREE`` (a source tree, e.g. ``git worktree add /tmp/old <commit>``) runs every
+row of that tree too, alternating with this one's runs, and prints both medians side by side.
 
 Rows (each the median of ``--repeat`` runs, one after the other in this one invocation, so
 that they are compared under the same machine load):
@@ -59,9 +62,14 @@ TARGETS = {
 }
 
 
-def run_once(args: list[str], cwd: Path) -> tuple[float, float, dict[str, float]]:
-    """Wall time [s], peak RSS [MB] and the command's own time split of one run."""
+def run_once(
+    args: list[str], cwd: Path, source: Path | None = None
+) -> tuple[float, float, dict[str, float]]:
+    """Wall time [s], peak RSS [MB] and the command's own time split of one run (of the source
+    tree ``source`` when given, put first on the path)."""
     env = {**os.environ, "SOURCE_DATE_EPOCH": "0"}
+    if source is not None:
+        env["PYTHONPATH"] = str(source)
     with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err_file:
         t0 = time.perf_counter()
         proc = subprocess.Popen(
@@ -85,8 +93,21 @@ def run_once(args: list[str], cwd: Path) -> tuple[float, float, dict[str, float]
     return wall, usage.ru_maxrss / 1024.0, split
 
 
-def bench(name: str, args: list[str], cwd: Path, repeat: int) -> dict:
-    runs = [run_once(args, cwd) for _ in range(repeat)]
+def bench(name: str, args: list[str], cwd: Path, repeat: int, against: Path | None = None) -> dict:
+    """Median row of ``repeat`` runs; with ``against``, that tree's runs alternate with these
+    (same load for both) and come back as ``row["against"]``."""
+    runs, other = [], []
+    for _ in range(repeat):
+        runs.append(run_once(args, cwd))
+        if against is not None:
+            other.append(run_once(args, cwd, against))
+    row = _row(name, runs)
+    if against is not None:
+        row["against"] = _row(name, other)
+    return row
+
+
+def _row(name: str, runs: list[tuple[float, float, dict[str, float]]]) -> dict:
     walls = [r[0] for r in runs]
     split_keys = list(runs[0][2])
     split = {k: statistics.median(r[2].get(k, 0.0) for r in runs) for k in split_keys}
@@ -103,20 +124,30 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--quick", action="store_true", help="one run each, coarse sweep (smoke)")
+    ap.add_argument(
+        "--against",
+        type=Path,
+        help="another source tree (e.g. a git worktree of an older commit), run alternately",
+    )
     a = ap.parse_args()
     repeat = 1 if a.quick else a.repeat
+    against = a.against.resolve() if a.against else None
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         case = tmp / "sweep.yaml"
         text = SWEEP.replace("step: 1 km/h", "step: 20 km/h") if a.quick else SWEEP
         case.write_text(text, encoding="utf-8")
         box = ROOT / "examples" / "box-girder-20m.yaml"
+        for source in (None, against) if against is not None else (None,):
+            # untimed: numba compiles the kernels into a fresh tree's cache on its first run
+            run_once([str(case), "--out", str(tmp / "w"), "--format", "json", "-q"], tmp, source)
         rows = [
             bench(
                 "sweep, json+csv, default jobs",
                 [str(case), "--out", str(tmp / "a"), "--format", "json,csv", "-q", "--timings"],
                 tmp,
                 repeat,
+                against,
             ),
             bench(
                 "sweep, json+csv, --jobs 1",
@@ -133,14 +164,16 @@ def main() -> None:
                 ],
                 tmp,
                 repeat,
+                against,
             ),
             bench(
                 "box-girder-20m, all outputs",
                 [str(box), "--out", str(tmp / "c"), "-q", "--timings"],
                 tmp,
                 repeat,
+                against,
             ),
-            bench("eurocheck --version", ["--version"], tmp, repeat),
+            bench("eurocheck --version", ["--version"], tmp, repeat, against),
         ]
     print(f"whole process, median of {repeat} (cores: {os.cpu_count()})")
     print(f"{'case':34s} {'median':>8s} {'min':>8s} {'target':>8s} {'peak RSS':>9s}")
@@ -150,7 +183,18 @@ def main() -> None:
             f"{r['name']:34s} {r['median_s']:7.2f}s {r['min_s']:7.2f}s {target:7.1f}s "
             f"{r['rss_mb']:7.0f}MB"
         )
+    if against is not None:
+        print(f"\nagainst {against} (runs alternating with the above)")
+        print(f"{'case':34s} {'this':>8s} {'against':>8s} {'ratio':>7s} {'RSS':>7s} {'RSS':>7s}")
+        for r in rows:
+            o = r["against"]
+            print(
+                f"{r['name']:34s} {r['median_s']:7.2f}s {o['median_s']:7.2f}s "
+                f"{r['median_s'] / o['median_s']:7.2f} {r['rss_mb']:5.0f}MB {o['rss_mb']:5.0f}MB"
+            )
     print("\nwhere the time goes (median seconds, as the command reports with --timings)")
+    if against is not None:
+        rows = [x for r in rows for x in (r, {**r["against"], "name": "  (against)"})]
     keys = list(dict.fromkeys(k for r in rows for k in r["split"]))
     if keys:
         print(f"{'case':34s} " + " ".join(f"{k:>12s}" for k in keys))
