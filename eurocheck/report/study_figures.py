@@ -160,11 +160,14 @@ def additional_damping_vs_span(
     points: pd.DataFrame,
     others: Sequence[str],
     curve: Mapping[str, tuple[np.ndarray, np.ndarray]],
+    above: pd.Series | None = None,
 ) -> str:
     """SVG: the equivalent Δζ of each cell against its span L, with Δζ(L) of EN 1991-2 eq. (6.13).
 
     ``points`` has the columns ``L`` [m] and ``equivalent`` (a ratio); ``curve`` maps a label to
-    (L [m], Δζ ratio) of eq. (6.13), one curve per rule set the cells used.
+    (L [m], Δζ ratio) of eq. (6.13), one curve per rule set the cells used; ``above`` the spans
+    [m] of the cells whose TTBI peak is above the moving-force peak (no equivalent Δζ ≥ 0),
+    drawn as crosses at zero.
     """
     fig, (ax,) = _figure(2.9)
     for i, (label, (L, dz)) in enumerate(curve.items()):
@@ -178,10 +181,22 @@ def additional_damping_vs_span(
             color=MODEL_COLORS[0],
             label="equivalent Δζ" + (f", {label}" if label else ""),
         )
+    if above is not None and len(above):
+        ax.plot(
+            above,
+            np.zeros(len(above)),
+            ls="none",
+            marker="x",
+            ms=6,
+            color=MODEL_COLORS[2],
+            label="TTBI above MF: no Δζ ≥ 0",
+            clip_on=False,
+        )
     ax.set_xlabel("span L [m]")
     ax.set_ylabel("additional damping Δζ [%]")
     ax.set_xlim(left=0)
-    ax.set_ylim(bottom=min(0.0, float(np.nanmin(100 * points["equivalent"]))) * 1.05)
+    lowest = float(np.nanmin(100 * points["equivalent"])) if len(points) else 0.0
+    ax.set_ylim(bottom=min(0.0, lowest) * 1.05)
     _legend_right(fig, ax)
     return to_svg(fig, "study-dz")
 

@@ -361,13 +361,40 @@ def _damping_conclusion(res: pd.DataFrame) -> list[str]:
         f"equivalent Δζ {_range(list(100 * both['eq']), '%')}, eq. (6.13) "
         f"{_range(list(100 * both['code']), '%')})."
     ]
-    missing = int(code.index.difference(both.index).size)
-    if missing:
-        out.append(
-            f"In {missing} cells no equivalent Δζ was found (column "
-            "equivalent_additional_damping_note of results.csv says why)."
-        )
+    missing = code.index.difference(both.index)
+    if missing.size:
+        above = _ttbi_above_mf(res, missing)
+        if not above.empty:
+            spans = ""
+            if "bridge.spans" in res:
+                written = res.groupby("cell_index")["bridge.spans"].first()
+                spans = f" (spans {', '.join(dict.fromkeys(str(written[c]) for c in above.index))})"
+            out.append(
+                f"In {_cells(len(above))} the TTBI peak was above the moving-force peak without Δζ"
+                f"{spans}, by a factor {_range(list(above))}: there the interaction raised the "
+                "response, so no Δζ ≥ 0 reproduces it and any Δζ is non-conservative."
+            )
+        rest = int(missing.size - len(above))
+        if rest:
+            out.append(
+                f"In {_cells(rest)} no equivalent Δζ was found otherwise (column "
+                "equivalent_additional_damping_note of results.csv says why)."
+            )
     return out
+
+
+def _cells(n: int) -> str:
+    return f"{n} cell" if n == 1 else f"{n} cells"
+
+
+def _ttbi_above_mf(res: pd.DataFrame, cells: pd.Index) -> pd.Series:
+    """TTBI peak / moving-force peak (no Δζ) of those ``cells`` where it exceeds 1."""
+    ok = res[(res["status"] == "ok") & res["cell_index"].isin(cells)]
+    peaks = ok.pivot_table(index="cell_index", columns="model", values=ACC, aggfunc="first")
+    if TTBI not in peaks or MF not in peaks:
+        return pd.Series(dtype=float)
+    ratio = (peaks[TTBI] / peaks[MF]).dropna()
+    return ratio[ratio > 1]
 
 
 def _safety_columns(ttbi: pd.DataFrame) -> list[tuple[str, str, float, str, str | None]]:
@@ -582,14 +609,24 @@ def _damping_figure(
     points = pd.DataFrame(
         {"L": cells.loc[eq.index, f"{L_key}:si"].astype(float), "equivalent": eq}
     ).join(cells.loc[eq.index, others])
+    above = _ttbi_above_mf(res, cells.index.difference(eq.index))
+    above_L = cells.loc[above.index, f"{L_key}:si"].astype(float)
     L_max = rs["en1991-2.additional-damping"].param("L_max")
     L = np.linspace(0.5, max(L_max, float(points["L"].max())), 240)
     dz = np.array([additional_damping(float(x), rs) for x in L])
     return figs.add(
-        SF.additional_damping_vs_span(points, others, {"EN 1991-2 eq. (6.13)": (L, dz)}),
+        SF.additional_damping_vs_span(
+            points, others, {"EN 1991-2 eq. (6.13)": (L, dz)}, above=above_L
+        ),
         "Equivalent additional damping per cell (the Δζ that makes the moving-force peak deck "
         "acceleration equal the TTBI peak) against the span L, with Δζ(L) of EN 1991-2 "
         f"eq. (6.13) (zero for L ≥ {L_max:g} m). Above the curve eq. (6.13) is conservative."
+        + (
+            f" Crosses at zero: the {_cells(len(above_L))} where the TTBI peak is above the "
+            "moving-force peak without Δζ, so that no Δζ ≥ 0 reproduces it."
+            if len(above_L)
+            else ""
+        )
         + _ruleset_note(res),
     )
 

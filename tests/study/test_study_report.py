@@ -48,6 +48,7 @@ derive:
 """
 #: 13 December 2026, 12:00 UTC: a fixed report date, as the case-report tests use.
 EPOCH = "1797163200"
+ACC_COL = "deck_acc_max_ms2"
 
 
 def pdf_text(path: Path) -> str:
@@ -281,6 +282,25 @@ def test_the_cell_table_holds_the_equivalent_damping_per_cell(study, fixed_date)
         ]
     assert rows[2][head.index("equivalent Δζ [%]")] == "—"  # the failed cell
     assert all("\u200b" in h for h in head[: len(grid.keys)] if "." in h)  # may break at dots
+
+
+def test_a_cell_whose_ttbi_peak_is_above_the_moving_force_peak_is_shown_and_said(study, fixed_date):
+    """No Δζ ≥ 0 reproduces a TTBI peak above the moving-force peak: such a cell is a cross at
+    zero in the Δζ figure and a conclusion of its own, with the factor, not a silent gap."""
+    summary, grid, _ = study
+    s = with_ttbi_columns(summary)
+    df = s.results
+    mf1 = df.loc[(df["model"] == "moving-force") & (df["cell_index"] == 1), ACC_COL].iloc[0]
+    df.loc[df["cell_index"] == 1, "equivalent_additional_damping"] = np.nan
+    df.loc[(df["model"] == "ttbi") & (df["cell_index"] == 1), ACC_COL] = 1.25 * mf1
+    ctx = build_study_context(dataclasses.replace(s, results=df), grid)
+    text = " ".join(ctx["conclusions"])
+    assert (
+        "In 1 cell the TTBI peak was above the moving-force peak without Δζ (spans [20 m])" in text
+    )
+    assert "by a factor 1.25" in text
+    assert "TTBI above MF: no Δζ ≥ 0" in ctx["figures"]["dz"]["svg"]
+    assert "Crosses at zero: the 1 cell where" in ctx["figures"]["dz"]["caption"]
 
 
 def test_a_key_with_a_value_per_cell_gets_no_series_of_its_own(study):
