@@ -397,9 +397,15 @@ def _ttbi_above_mf(res: pd.DataFrame, cells: pd.Index) -> pd.Series:
     return ratio[ratio > 1]
 
 
-def _safety_columns(ttbi: pd.DataFrame) -> list[tuple[str, str, float, str, str | None]]:
+def _safety_columns(
+    ttbi: pd.DataFrame, rigid: bool = False
+) -> list[tuple[str, str, float, str, str | None]]:
+    """The running-safety columns the TTBI rows hold (no contact loss with rigid contact, where
+    it is zero by construction)."""
     out = []
     for col, label, scale, unit, fid in SAFETY:
+        if rigid and col.startswith("contact_loss"):
+            continue
         if col == "contact_loss_total_s" and col not in ttbi and "contact_loss_max_s" in ttbi:
             col, label = "contact_loss_max_s", "contact loss, longest [ms]"
         if col in ttbi and ttbi[col].notna().any():
@@ -414,12 +420,12 @@ def _ttbi_rows(ok: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame | None]:
     return ttbi, (ref if not ref.empty else None)
 
 
-def _safety_conclusions(ok: pd.DataFrame) -> list[str]:
+def _safety_conclusions(ok: pd.DataFrame, rigid: bool = False) -> list[str]:
     ttbi, ref = _ttbi_rows(ok)
     if ttbi.empty:
         return []
     out = []
-    for col, label, scale, unit, fid in _safety_columns(ttbi):
+    for col, label, scale, unit, fid in _safety_columns(ttbi, rigid):
         v = ttbi[col].dropna() * scale
         name = label.split(" [")[0]
         text = f"In the TTBI rows the {name} reached at most {fmt(float(v.max()))} {unit}".rstrip()
@@ -447,7 +453,8 @@ def conclusions(summary: StudySummary, grid: Grid) -> list[Conclusion]:
     out += [Conclusion("limit", t) for t in _limit_conclusions(ok, models)]
     out += [Conclusion("verdict", t) for t in _verdict_conclusion(ok)]
     out += [Conclusion("damping", t) for t in _damping_conclusion(res)]
-    out += [Conclusion("safety", t) for t in _safety_conclusions(ok)]
+    rigid = rigid_contact_only(_cell_docs(grid)) if TTBI in models else False
+    out += [Conclusion("safety", t) for t in _safety_conclusions(ok, rigid)]
     if summary.errors:
         out.append(
             Conclusion(
@@ -498,11 +505,48 @@ def _scope(summary: StudySummary, grid: Grid, docs: list[dict[str, Any]]) -> lis
         if not v.empty and v.max() - v.min() <= 1e-3 * max(abs(v.max()), 1e-12):
             out.append(f"The {what} was {fmt(float(v.iloc[0]))} {unit} in every cell.")
     models = list(dict.fromkeys([*_models(grid), *res["model"]]))
+    if TTBI in models:
+        out += _ttbi_scope(docs)
     if TTBI not in models:
         out.append(
             f"No train–track–bridge interaction model was run ({', '.join(models)} only): the study "
             "does not show how far the moving-force results or eq. (6.13) are from the interaction."
         )
+    return out
+
+
+def _ttbi_options(docs: list[dict[str, Any]]) -> list[Any]:
+    """The TTBI options of every cell, defaults filled in (:class:`eurocheck.case.TTBIOptions`)."""
+    from eurocheck.case import TTBIOptions
+
+    return [TTBIOptions.model_validate(d.get("ttbi") or {}) for d in docs]
+
+
+def rigid_contact_only(docs: list[dict[str, Any]]) -> bool:
+    """Every cell's TTBI model has rigid wheel–rail contact (no contact loss possible)."""
+    opts = _ttbi_options(docs)
+    return bool(opts) and all(o.contact == "rigid" for o in opts)
+
+
+def _ttbi_scope(docs: list[dict[str, Any]]) -> list[str]:
+    """What the TTBI model of the cells leaves out, from their ``ttbi`` options."""
+    opts = _ttbi_options(docs)
+    out = []
+    if all(o.track.type == "none" for o in opts):
+        out.append(
+            "The TTBI model had no track: the wheels ran on the deck beam (no rails, pads, "
+            "sleepers, ballast or slab between them)."
+        )
+    if all(o.irregularity == "none" for o in opts):
+        out.append("The rails were smooth: no rail irregularity entered the TTBI rows.")
+    if all(o.contact == "rigid" for o in opts):
+        out.append(
+            "The wheel–rail contact was rigid: a wheel cannot lose contact, so the study says "
+            "nothing about contact loss."
+        )
+    models = sorted({o.vehicle_model for o in opts})
+    if models != ["full"]:
+        out.append(f"Vehicle model(s) {', '.join(models)}: not the full multibody vehicles.")
     return out
 
 
@@ -583,7 +627,8 @@ def _figures(summary: StudySummary, grid: Grid, rs: RuleSet | None) -> dict[str,
         else:
             out["notes"]["acc"] = "No varied key is numeric, so no figure against it is drawn."
         out["dz"] = _damping_figure(res, grid, rs, figs, out["notes"])
-        out["safety"] = _safety_figure(ok, rs, figs, out["notes"])
+        rigid = rigid_contact_only(_cell_docs(grid)) if TTBI in set(ok["model"]) else False
+        out["safety"] = _safety_figure(ok, rs, figs, out["notes"], rigid)
     out["all"] = figs.figures
     return out
 
@@ -632,13 +677,17 @@ def _damping_figure(
 
 
 def _safety_figure(
-    ok: pd.DataFrame, rs: RuleSet | None, figs: _Numbered, notes: dict[str, str]
+    ok: pd.DataFrame,
+    rs: RuleSet | None,
+    figs: _Numbered,
+    notes: dict[str, str],
+    rigid: bool = False,
 ) -> dict[str, Any] | None:
     from eurocheck.report import figures as F
     from eurocheck.report import study_figures as SF
 
     ttbi, ref = _ttbi_rows(ok)
-    cols = _safety_columns(ttbi) if not ttbi.empty else []
+    cols = _safety_columns(ttbi, rigid) if not ttbi.empty else []
     if not cols:
         notes["safety"] = (
             "No TTBI rows with running-safety columns: the running safety is not shown."

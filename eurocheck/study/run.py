@@ -520,7 +520,7 @@ def plot_study(
 
     Returns ``None`` (no figure) when no varied key is numeric.
     """
-    from eurocheck.study.report import axis_label, deck_acc_limits, first_numeric_key
+    from eurocheck.study.report import axis_label, deck_acc_limits, first_numeric_key, series_keys
 
     x_key = first_numeric_key(grid)
     ok = results[results["status"] == "ok"]
@@ -533,7 +533,7 @@ def plot_study(
 
     from eurocheck.report.study_figures import acceleration_lines, ratio_lines
 
-    others = [k for k in grid.keys if k != x_key]
+    others = series_keys(results, grid, x_key)
     panels = 2 if comparison is not None else 1
     fig, axes = plt.subplots(panels, 1, figsize=(7, 3.6 * panels), squeeze=False, sharex=True)
     ax = axes[0][0]

@@ -171,3 +171,18 @@ def test_running_safety_reduced_grid(safety):
     assert dq[1] > dq[0]
     assert (ref["wheel_unloading_max"].to_numpy()[1]) > ref["wheel_unloading_max"].to_numpy()[0]
     assert (out / "report.pdf").stat().st_size > 20_000
+
+
+def test_reduced_grid_report_says_what_its_ttbi_model_leaves_out(reduced):
+    """The study's TTBI model has no track, smooth rails and rigid contact: the report says so
+    under "What the study does not show", and draws no contact-loss conclusion (zero by
+    construction with rigid contact)."""
+    from pypdf import PdfReader
+
+    _, out = reduced
+    text = " ".join(" ".join(p.extract_text().split()) for p in PdfReader(out / "report.pdf").pages)
+    assert "The TTBI model had no track" in text
+    assert "The rails were smooth" in text
+    assert "The wheel–rail contact was rigid" in text
+    assert "contact loss, total reached" not in text
+    assert "wheel unloading ΔQ/Q0 reached at most" in text  # the other safety columns stay
