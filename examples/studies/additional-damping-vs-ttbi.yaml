@@ -23,10 +23,9 @@
 # bogies, wheelsets; Paper V's assumed HSLM-A vehicle, see trains/library/vehicles/hslm-a.yaml),
 # rigid contact, smooth rails (eq. 6.13 concerns interaction, not irregularities).
 #
-# Cost (measured, see docs/studies.md §6): a TTBI passage of one HSLM-A train takes about
-# 0.8–1.4 s on one core (5–30 m spans), so the 24 cells × 10 trains × 23 speeds here, 5 520
-# passages, are about 2 core-hours, plus the moving-force runs and searches (about 35 core-
-# minutes). Run it on every core:
+# Cost (measured, see docs/studies.md §6): the full grid ran once in 38.5 min wall, 58 core-
+# minutes (24 cells × 10 trains × 23 speeds = 5 520 TTBI passages, the moving-force runs and the
+# equivalent-damping searches) with --jobs 2 on a 2-core machine. Run it on every core:
 #   eurocheck study examples/studies/additional-damping-vs-ttbi.yaml --jobs 8
 # The reduced grid (two cells, one train, two speeds) is additional-damping-vs-ttbi-reduced.yaml.
 study: Additional damping against TTBI
