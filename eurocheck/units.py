@@ -145,6 +145,19 @@ def parse_quantity(value: object, unit: str) -> float:
     UnitError
         With a message that names the expected unit.
     """
+    if isinstance(value, str):
+        return _parse_text(value, unit)
+    return _parse(value, unit)
+
+
+@lru_cache(maxsize=4096)
+def _parse_text(value: str, unit: str) -> float:
+    """:func:`parse_quantity` of a written value, remembered: pint takes about 0.5 ms a value
+    and a study's cells repeat the same few dozen values (a UnitError is not remembered)."""
+    return _parse(value, unit)
+
+
+def _parse(value: object, unit: str) -> float:
     target = ureg.Unit(unit) if unit else ureg.dimensionless
     expected = unit or "a pure number (or %)"
     if isinstance(value, bool):
