@@ -224,10 +224,13 @@ class DaskExecutor:
                     sent += k
                 self.submitted += sum(map(len, batches))
                 self.tasks += len(batches)
+                # chunksize=1: Dask's default (6) sends up to six ready tasks to one worker in
+                # one chunk, so the round's batches ran one after the other on one process
                 results: tuple[Any, ...] = dask.compute(
                     *[dask.delayed(run_batch, pure=False)(fn, batch) for batch in batches],
                     scheduler="processes",
                     pool=pool,
+                    chunksize=1,
                 )
                 for batch, pairs in zip(batches, results, strict=True):
                     sizer.record(seconds for _, seconds in pairs)
