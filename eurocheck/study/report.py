@@ -489,6 +489,14 @@ def _scope(summary: StudySummary, grid: Grid, docs: list[dict[str, Any]]) -> lis
     speeds = list(dict.fromkeys(_speeds_text(get_dotted(d, "analysis.speeds")) for d in docs))
     if len(speeds) == 1:
         out.append(f"Speeds {speeds[0]} only; the envelope holds nothing outside them.")
+    grids = [get_dotted(d, "analysis.speeds") for d in docs]
+    if grids and all(isinstance(g, dict) and g.get("refine") is False for g in grids):
+        out.append(
+            "The speeds were not refined around the resonances (refine: false): a resonance "
+            "peak between two speeds is not sampled, and where two models resonate at different "
+            "speeds (the vehicles' mass lowers the TTBI model's) their peaks are compared as "
+            "sampled, not as they are."
+        )
     for k in grid.keys:
         vals = list(dict.fromkeys(c.written[k] for c in grid.cells))
         n = f"{len(vals)} value{'s' if len(vals) > 1 else ''} ({', '.join(vals)})"

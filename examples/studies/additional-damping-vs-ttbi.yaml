@@ -25,7 +25,10 @@
 #
 # Cost (measured, see docs/studies.md §6): the full grid ran once in 38.5 min wall, 58 core-
 # minutes (24 cells × 10 trains × 23 speeds = 5 520 TTBI passages, the moving-force runs and the
-# equivalent-damping searches) with --jobs 2 on a 2-core machine. Run it on every core:
+# equivalent-damping searches) with --jobs 2 on a 2-core machine. The 10 km/h grid is not
+# refined, so a resonance between two speeds is not sampled (docs/studies.md §6: on the 5 m deck
+# the moving-force peak is 15 % higher at 1 km/h steps); step: 2 km/h costs about five times as
+# much. Run it on every core:
 #   eurocheck study examples/studies/additional-damping-vs-ttbi.yaml --jobs 8
 # The reduced grid (two cells, one train, two speeds) is additional-damping-vs-ttbi-reduced.yaml.
 study: Additional damping against TTBI

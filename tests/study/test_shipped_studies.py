@@ -184,5 +184,6 @@ def test_reduced_grid_report_says_what_its_ttbi_model_leaves_out(reduced):
     assert "The TTBI model had no track" in text
     assert "The rails were smooth" in text
     assert "The wheel–rail contact was rigid" in text
+    assert "The speeds were not refined around the resonances (refine: false)" in text
     assert "contact loss, total reached" not in text
     assert "wheel unloading ΔQ/Q0 reached at most" in text  # the other safety columns stay
