@@ -178,11 +178,21 @@ def fragment(rows: list[dict[str, Any]]) -> bytes:
     """One cell's rows as the bytes of its Parquet fragment.
 
     Made where the cell ran (a worker), so that the process that stores the cells of many
-    workers only writes bytes: building and encoding the table takes tens of milliseconds, as
-    much as a small cell itself.
+    workers only writes bytes. Built with Arrow from the row values (5 ms; through a pandas
+    DataFrame it took 15 ms, a sixth of a small moving-force cell); read back, the frame is the
+    one pandas wrote (a test compares them): float columns stay float (also when all NaN), None
+    is null, and a text column with NaN for "none" goes through pandas.
     """
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    columns = list(dict.fromkeys(k for row in rows for k in row))
+    try:  # column by column from the values: a third of pandas' conversion of 120+ columns
+        table = pa.table({c: pa.array([row.get(c) for row in rows]) for c in columns})
+    except (pa.ArrowInvalid, pa.ArrowTypeError):  # e.g. text with NaN for "none": pandas
+        table = pa.Table.from_pandas(pd.DataFrame(rows), preserve_index=False)  # reads it null
     buffer = io.BytesIO()
-    pd.DataFrame(rows).to_parquet(buffer, index=False, engine="pyarrow")
+    pq.write_table(table, buffer)
     return buffer.getvalue()
 
 
