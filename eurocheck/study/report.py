@@ -219,7 +219,7 @@ def _table(summary: StudySummary, grid: Grid, models: Sequence[str]) -> dict[str
             zip(summary.comparison["cell_index"], summary.comparison["ratio"], strict=True)
         )
     eq, code = _per_cell(res, DZ_EQUIVALENT), _per_cell(res, DZ_613)
-    unsafe = res[UNSAFE].groupby(res["cell_index"]).first() if UNSAFE in res else None
+    unsafe = _judged(res)
     damping = not eq.empty or not code.empty
     head = [
         *map(breakable, grid.keys),
@@ -247,7 +247,7 @@ def _table(summary: StudySummary, grid: Grid, models: Sequence[str]) -> dict[str
             for series in (eq, code):
                 v = series.get(cell.index)
                 values.append(f"{100 * v:.2f}" if v is not None and math.isfinite(v) else "—")
-            u = unsafe.get(cell.index) if unsafe is not None else None
+            u = unsafe.get(cell.index)
             values.append("—" if u is None or pd.isna(u) else ("yes" if bool(u) else "no"))
         statuses = set(g["status"])
         verdicts = [v for v in g.get("verdict", []) if isinstance(v, str)]
@@ -346,6 +346,14 @@ def _per_cell(res: pd.DataFrame, column: str) -> pd.Series:
     return v.groupby(res["cell_index"]).first().dropna()
 
 
+def _judged(res: pd.DataFrame) -> pd.Series:
+    """The rows' own verdict on eq. (6.13) per cell (None where eq. 6.13 gives no Δζ); empty
+    when the study did not compute it."""
+    if UNSAFE not in res:
+        return pd.Series(dtype=object)
+    return res[UNSAFE].groupby(res["cell_index"]).first()
+
+
 def _damping_conclusion(res: pd.DataFrame) -> list[str]:
     eq, code = _per_cell(res, DZ_EQUIVALENT), _per_cell(res, DZ_613)
     both = pd.concat([eq.rename("eq"), code.rename("code")], axis=1).dropna()
@@ -353,7 +361,7 @@ def _damping_conclusion(res: pd.DataFrame) -> list[str]:
         return []
     n, k = len(both), int((both["code"] > both["eq"]).sum())
     if UNSAFE in res:  # the rows' own judgement (it also judges cells without an equivalent Δζ)
-        judged = res[UNSAFE].groupby(res["cell_index"]).first().dropna()
+        judged = _judged(res).dropna()
         n, k = len(judged), int(judged.astype(bool).sum())
     out = [
         f"EN 1991-2 eq. (6.13) was non-conservative in {k} of {n} cells (its Δζ above the "
@@ -442,8 +450,11 @@ def _safety_conclusions(ok: pd.DataFrame, rigid: bool = False) -> list[str]:
     return out
 
 
-def conclusions(summary: StudySummary, grid: Grid) -> list[Conclusion]:
-    """The sentences the data support, each with numbers from the results table."""
+def conclusions(
+    summary: StudySummary, grid: Grid, docs: list[dict[str, Any]] | None = None
+) -> list[Conclusion]:
+    """The sentences the data support, each with numbers from the results table (``docs``: the
+    cells' case documents, read from the grid when not given)."""
     res = summary.results
     ok = res[res["status"] == "ok"]
     models = _models(grid)
@@ -453,7 +464,7 @@ def conclusions(summary: StudySummary, grid: Grid) -> list[Conclusion]:
     out += [Conclusion("limit", t) for t in _limit_conclusions(ok, models)]
     out += [Conclusion("verdict", t) for t in _verdict_conclusion(ok)]
     out += [Conclusion("damping", t) for t in _damping_conclusion(res)]
-    rigid = rigid_contact_only(_cell_docs(grid)) if TTBI in models else False
+    rigid = _rigid_ttbi(grid, _cell_docs(grid) if docs is None else docs)
     out += [Conclusion("safety", t) for t in _safety_conclusions(ok, rigid)]
     if summary.errors:
         out.append(
@@ -536,6 +547,11 @@ def rigid_contact_only(docs: list[dict[str, Any]]) -> bool:
     return bool(opts) and all(o.contact == "rigid" for o in opts)
 
 
+def _rigid_ttbi(grid: Grid, docs: list[dict[str, Any]]) -> bool:
+    """The study runs the TTBI model, with rigid contact in every cell."""
+    return TTBI in _models(grid) and rigid_contact_only(docs)
+
+
 def _ttbi_scope(docs: list[dict[str, Any]]) -> list[str]:
     """What the TTBI model of the cells leaves out, from their ``ttbi`` options."""
     opts = _ttbi_options(docs)
@@ -599,7 +615,9 @@ def _span_key(grid: Grid) -> str | None:
     return "bridge.spans" if grid.numeric.get("bridge.spans") else None
 
 
-def _figures(summary: StudySummary, grid: Grid, rs: RuleSet | None) -> dict[str, Any]:
+def _figures(
+    summary: StudySummary, grid: Grid, rs: RuleSet | None, docs: list[dict[str, Any]]
+) -> dict[str, Any]:
     from eurocheck.report import figures as F
     from eurocheck.report import study_figures as SF
 
@@ -635,8 +653,7 @@ def _figures(summary: StudySummary, grid: Grid, rs: RuleSet | None) -> dict[str,
         else:
             out["notes"]["acc"] = "No varied key is numeric, so no figure against it is drawn."
         out["dz"] = _damping_figure(res, grid, rs, figs, out["notes"])
-        rigid = rigid_contact_only(_cell_docs(grid)) if TTBI in set(ok["model"]) else False
-        out["safety"] = _safety_figure(ok, rs, figs, out["notes"], rigid)
+        out["safety"] = _safety_figure(ok, rs, figs, out["notes"], _rigid_ttbi(grid, docs))
     out["all"] = figs.figures
     return out
 
@@ -772,10 +789,10 @@ def build_study_context(summary: StudySummary, grid: Grid) -> dict[str, Any]:
         "models": [{"name": m, "short": _short(m)} for m in models],
         "table": _table(summary, grid, models),
         "failed": _failed(summary, grid),
-        "conclusions": [c.text for c in conclusions(summary, grid)],
+        "conclusions": [c.text for c in conclusions(summary, grid, docs)],
         "scope": _scope(summary, grid, docs),
         "cells": [{"index": c.index, "sha": c.sha, "name": c.name} for c in grid.cells],
-        "figures": _figures(summary, grid, rs),
+        "figures": _figures(summary, grid, rs, docs),
     }
 
 
