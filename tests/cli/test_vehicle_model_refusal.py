@@ -5,28 +5,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from tests.fixtures.cases import wheel_model_case
 from tests.fixtures.cli import run
 
-CASE = """\
-name: eurostar wheel model
-bridge:
-  spans: [20 m]
-  bending_stiffness: 1.6211e10 N*m**2
-  mass: 10 t/m
-  damping: 1 %
-  construction: prestressed-concrete
-  supports: [pinned, pinned]
-  track: ballastless
-line:
-  max_line_speed: 300 km/h
-analysis:
-  trains: [Eurostar]
-  speeds: {min: 300 km/h, max: 300 km/h, step: 10 km/h, refine: false}
-  models: [ttbi]
-ttbi:
-  vehicle_model: wheel
-  track: {type: none}
-"""
+CASE = wheel_model_case("eurostar wheel model", train="Eurostar")
 
 
 def test_wheel_model_of_a_train_with_two_wheelset_masses_is_located(tmp_path: Path):

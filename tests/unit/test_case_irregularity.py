@@ -7,28 +7,9 @@ import pytest
 
 from eurocheck.case import SPECTRUM_NAMES, CaseError, parse_case_text
 from eurocheck.track.irregularity import SPECTRA
+from tests.fixtures.cases import wheel_model_case
 
-BASE = """\
-name: irregularity case
-bridge:
-  spans: [20 m]
-  bending_stiffness: 1.6211e10 N*m**2
-  mass: 10 t/m
-  damping: 1 %
-  construction: prestressed-concrete
-  supports: [pinned, pinned]
-  track: ballastless
-line:
-  max_line_speed: 300 km/h
-analysis:
-  trains: [HSLM-A1]
-  speeds: {min: 300 km/h, max: 300 km/h, step: 10 km/h, refine: false}
-  models: [ttbi]
-ttbi:
-  vehicle_model: wheel
-  track: {type: none}
-  irregularity: IRR
-"""
+BASE = wheel_model_case("irregularity case", ttbi_extra=["irregularity: IRR"])
 LINE = BASE.splitlines().index("  irregularity: IRR") + 1
 
 

@@ -14,29 +14,11 @@ import numpy as np
 import pytest
 
 from eurocheck.pipeline import run_case
+from tests.fixtures.cases import wheel_model_case
 
-CASE = """\
-name: realisations
-bridge:
-  spans: [20 m]
-  bending_stiffness: 1.6211e10 N*m**2
-  mass: 10 t/m
-  damping: 1 %
-  construction: prestressed-concrete
-  supports: [pinned, pinned]
-  track: ballastless
-line:
-  max_line_speed: 300 km/h
-  track_maintenance: careful
-analysis:
-  trains: [HSLM-A1]
-  speeds: {min: 300 km/h, max: 300 km/h, step: 10 km/h, refine: false}
-  models: [ttbi]
-ttbi:
-  vehicle_model: wheel
-  track: {type: none}
-  irregularity: IRR
-"""
+CASE = wheel_model_case(
+    "realisations", line_extra=["track_maintenance: careful"], ttbi_extra=["irregularity: IRR"]
+)
 
 
 def run(tmp_path: Path, irregularity: str, name: str = "case.yaml"):
