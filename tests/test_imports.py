@@ -15,6 +15,8 @@ from pathlib import Path
 
 import pytest
 
+from tests.fixtures.cases import coarse_example_case
+
 ROOT = Path(__file__).resolve().parents[1]
 
 PROBE = """
@@ -73,29 +75,29 @@ def test_quick_commands_import_no_solver_plot_or_pdf_library(args):
     assert not [m for m in NEVER_FOR_QUICK_COMMANDS if m in loaded]
 
 
-def test_a_json_csv_run_imports_no_plotting_or_pdf_library(tmp_path):
-    case = (ROOT / "examples" / "simply-supported-20m.yaml").read_text()
-    case = case.replace("trains: [HSLM-A]", "trains: [HSLM-A1]").replace(
-        "step: 5 km/h}", "step: 40 km/h, refine: false}"
-    )
-    path = tmp_path / "c.yaml"
-    path.write_text(case)
-    loaded = loaded_by(str(path), "--out", str(tmp_path / "o"), "--format", "json,csv", "-q")
-    assert (tmp_path / "o" / "results.json").is_file()
+@pytest.fixture(scope="module")
+def json_csv_run(tmp_path_factory):
+    """(modules loaded, output folder) of one ``--format json,csv`` moving-force run."""
+    tmp = tmp_path_factory.mktemp("imports")
+    path = tmp / "c.yaml"
+    path.write_text(coarse_example_case("HSLM-A1"))
+    loaded = loaded_by(str(path), "--out", str(tmp / "o"), "--format", "json,csv", "-q")
+    return loaded, tmp / "o"
+
+
+def test_a_json_csv_run_imports_no_plotting_or_pdf_library(json_csv_run):
+    loaded, out = json_csv_run
+    assert (out / "results.json").is_file()
     assert "eurocheck.solvers" in loaded  # the probe really ran the analysis
     assert not [m for m in ("matplotlib", "weasyprint", "eurocheck.report", "dask") if m in loaded]
 
 
-def test_a_numba_moving_force_run_imports_neither_scipy_signal_nor_optimize(tmp_path):
+def test_a_numba_moving_force_run_imports_neither_scipy_signal_nor_optimize(json_csv_run):
     """With numba (the ``fast`` extra, which CI installs) the moving-force run, its governing
     time histories included, needs neither ``scipy.signal`` (0.5 s to import) nor
     ``scipy.optimize`` (0.2 s; only vehicle tuning and TTBI track set-up use it)."""
     pytest.importorskip("numba")
-    case = (ROOT / "examples" / "simply-supported-20m.yaml").read_text()
-    case = case.replace("step: 5 km/h}", "step: 40 km/h, refine: false}")
-    path = tmp_path / "c.yaml"
-    path.write_text(case)
-    loaded = loaded_by(str(path), "--out", str(tmp_path / "o"), "--format", "json,csv", "-q")
-    assert (tmp_path / "o" / "results.json").is_file()
+    loaded, out = json_csv_run
+    assert (out / "results.json").is_file()
     assert "eurocheck.solvers._kernels" in loaded
     assert not [m for m in ("scipy.signal", "scipy.optimize") if m in loaded]

@@ -11,7 +11,6 @@ from the values) goes through pandas, which reads NaN there as null.
 from __future__ import annotations
 
 import io
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -19,8 +18,7 @@ import pytest
 
 from eurocheck.pipeline import run_case
 from eurocheck.study.store import cell_rows, error_rows, fragment
-
-ROOT = Path(__file__).resolve().parents[2]
+from tests.fixtures.cases import coarse_example_case
 
 
 def pandas_frame(rows):
@@ -31,10 +29,8 @@ def pandas_frame(rows):
 
 @pytest.fixture(scope="module")
 def run_rows(tmp_path_factory):
-    case = (ROOT / "examples" / "simply-supported-20m.yaml").read_text()
-    case = case.replace("step: 5 km/h}", "step: 40 km/h, refine: false}")
     path = tmp_path_factory.mktemp("fragment") / "c.yaml"
-    path.write_text(case)
+    path.write_text(coarse_example_case())
     run = run_case(path, jobs=1)
     return cell_rows("a" * 64, run.results_json, run.envelopes)
 

@@ -7,17 +7,13 @@ from pathlib import Path
 
 from eurocheck.pipeline import run_case
 from eurocheck.report.render import render_html
-
-ROOT = Path(__file__).resolve().parents[2]
+from tests.fixtures.cases import coarse_example_case
 
 
 def test_report_states_the_hinged_model(tmp_path: Path):
-    text = (ROOT / "examples" / "simply-supported-20m.yaml").read_text()
+    text = coarse_example_case("HSLM-A1")
     text = text.replace("spans: [20 m]", "spans: [20 m, 20 m]\n  continuous: false")
     text = text.replace("supports: [pinned, pinned]", "supports: [pinned, pinned, pinned]")
-    text = text.replace("trains: [HSLM-A]", "trains: [HSLM-A1]").replace(
-        "step: 5 km/h}", "step: 40 km/h, refine: false}"
-    )
     case = tmp_path / "two.yaml"
     case.write_text(text)
     run = run_case(case)
