@@ -73,7 +73,7 @@ from eurocheck.structure.beam import (
 from eurocheck.structure.influence import InfluenceLines, influence_lines
 from eurocheck.structure.modal import mechanism_problem, modal_analysis
 from eurocheck.trains.catalogue import resolve_trains
-from eurocheck.trains.static_models import static_envelope, static_envelope_along_deck
+from eurocheck.trains.static_models import static_envelope, static_envelope_and_along_deck
 from eurocheck.trains.train import Train
 
 __all__ = ["OUTPUT_FILES", "Run", "RunError", "check_out_dir", "run_case", "write_outputs"]
@@ -283,14 +283,14 @@ def _run(
         responses = _solve(case, rs, bridge, trains, speeds, resonances, zeta, jobs, progress, ttbi)
     with clock("checks"):
         il = _influence(case, bridge.beam)
-        static = _static(case, rs, il)
+        static, lm71_along = _static(case, rs, il)
         context = _check_context(case, rs, bridge, static, damping_source=zeta[1])
         if ttbi is not None and ttbi.irregularity:
             context.irregularity = ttbi.irregularity[0]
             context.irregularity_realisations = list(ttbi.irregularity)
         findings = checks.evaluate_checks(context, responses, rs)
     with clock("results"):
-        done = _Analysed(bridge.beam, il, responses, static, context, findings)
+        done = _Analysed(bridge.beam, il, responses, static, lm71_along, context, findings)
         results = _results(case, path, data, rs, done)
     return Run(case, path, rs, responses, results)
 
@@ -917,12 +917,17 @@ def _influence(case: Case, beam: BeamModel) -> InfluenceLines:
     return influence_lines(beam, load_x, deck_points(case))
 
 
-def _static(case: Case, rs: RuleSet, il: InfluenceLines) -> dict[str, StaticEffects]:
-    """Unfactored static effects of LM71, SW/0 and SW/2 from exact FE influence lines."""
-    out = {}
-    for name in ("LM71", "SW/0", "SW/2"):
-        out[name] = static_envelope(il, name, rs, list(case.bridge.spans), alpha=1.0)
-    return out
+def _static(
+    case: Case, rs: RuleSet, il: InfluenceLines
+) -> tuple[dict[str, StaticEffects], dict[str, np.ndarray]]:
+    """Unfactored static effects of LM71, SW/0 and SW/2 from exact FE influence lines, and
+    LM71's at every deck point (from the same placement of LM71)."""
+    spans = list(case.bridge.spans)
+    lm71, along = static_envelope_and_along_deck(il, "LM71", rs, spans, alpha=1.0)
+    out = {"LM71": lm71}
+    for name in ("SW/0", "SW/2"):
+        out[name] = static_envelope(il, name, rs, spans, alpha=1.0)
+    return out, along
 
 
 # --------------------------------------------------------------------------- results
@@ -977,12 +982,13 @@ class _Analysed:
     il: InfluenceLines
     responses: Sequence[Response]
     static: dict[str, StaticEffects]
+    lm71_along_deck: dict[str, np.ndarray]  #: LM71's static effects at every deck point
     context: CheckContext
     findings: Sequence[Finding]
 
 
 def _along_deck(
-    case: Case, rs: RuleSet, il: InfluenceLines, responses: Sequence[Response]
+    il: InfluenceLines, responses: Sequence[Response], lm71: dict[str, np.ndarray]
 ) -> dict[str, Any]:
     """Envelopes along the deck: per model, at every deck point the extremes over all trains
     and speeds (deflection downward positive, [m, m/s², N·m, N]); ``LM71`` the unfactored
@@ -991,10 +997,8 @@ def _along_deck(
     for r in responses:
         if r.point_envelopes is not None:
             out[r.model] = {k: v.tolist() for k, v in r.point_envelopes.along_deck().items()}
-    points = il.points_m
-    lm71 = static_envelope_along_deck(il, "LM71", rs, alpha=1.0)
     out["LM71"] = {
-        "x_m": points.tolist(),
+        "x_m": il.points_m.tolist(),
         **{k: v.tolist() for k, v in lm71.items()},
         "notes": "static, unfactored (no dynamic factor, alpha = 1)",
     }
@@ -1027,7 +1031,7 @@ def _results(case: Case, path: Path, data: bytes, rs: RuleSet, done: _Analysed) 
         modes=modes,
         analysis={r.model: ModelAnalysis(r.damping, r.info) for r in done.responses},
         static={k: StaticSummary.from_effects(v) for k, v in done.static.items()},
-        envelope_along_deck=_along_deck(case, rs, done.il, done.responses),
+        envelope_along_deck=_along_deck(done.il, done.responses, done.lm71_along_deck),
         dynamic_factor=en1991_2.dynamic_factor(done.context, rs),
         checks=list(done.findings),
         verdict=checks.verdict(done.findings),

@@ -36,7 +36,7 @@ __all__ = [
     "InfluenceLinesLike",
     "lm71_effects",
     "static_envelope",
-    "static_envelope_along_deck",
+    "static_envelope_and_along_deck",
     "train_static_envelope",
 ]
 
@@ -324,11 +324,30 @@ def _stack(il: InfluenceLinesLike) -> tuple[np.ndarray, np.ndarray, list[slice]]
     return x, np.hstack(blocks), slices
 
 
+def _extremes(il: InfluenceLinesLike, placement) -> tuple[np.ndarray, np.ndarray, list[slice]]:
+    """(max, min) of every stacked influence-line column over the positions of the load model,
+    and the column slices (:func:`_stack`)."""
+    x, g, sl = _stack(il)
+    emax, emin = placement(x).extremes(g)
+    return emax, emin, sl
+
+
 def _effects(
     il: InfluenceLinesLike, spans_m: Sequence[float], placement, name: str, notes: str
 ) -> StaticEffects:
-    x, g, sl = _stack(il)
-    emax, emin = placement(x).extremes(g)
+    return _reduced(il, spans_m, *_extremes(il, placement), name, notes)
+
+
+def _reduced(
+    il: InfluenceLinesLike,
+    spans_m: Sequence[float],
+    emax: np.ndarray,
+    emin: np.ndarray,
+    sl: list[slice],
+    name: str,
+    notes: str,
+) -> StaticEffects:
+    """The extremes over the points (and per span for the deflection) of :func:`_extremes`."""
     points = np.asarray(il.points_m, dtype=float)
     defl = emax[sl[0]]
     spans = [float(s) for s in spans_m]
@@ -457,38 +476,42 @@ def static_envelope(
     return _effects(il, spans_m, placement, key, notes)
 
 
-def static_envelope_along_deck(
-    il: InfluenceLinesLike, load_model: str, ruleset: Mapping, alpha: float = 1.0
-) -> dict[str, np.ndarray]:
-    """At every point of ``il``, the static effects of ``load_model`` in its most unfavourable
-    position for that point (EN 1991-2 6.3.2 / 6.3.3, as :func:`static_envelope`).
+def static_envelope_and_along_deck(
+    il: InfluenceLinesLike,
+    load_model: str,
+    ruleset: Mapping,
+    spans_m: Sequence[float],
+    alpha: float = 1.0,
+) -> tuple[StaticEffects, dict[str, np.ndarray]]:
+    """:func:`static_envelope`, and at every point of ``il`` the static effects of
+    ``load_model`` in its most unfavourable position for that point (EN 1991-2 6.3.2 / 6.3.3),
+    both from one placement of the load model (the expensive part).
 
-    One placement of the load model serves every point (its interpolation matrices depend on
-    the load grid only), and each point's values are those :func:`static_envelope` gives for
-    the influence lines of that point alone.
+    Each point's values are those :func:`static_envelope` gives for the influence lines of that
+    point alone.
 
     Returns
     -------
-    dict
-        Arrays over the points: ``deflection_max_m`` (downward, >= 0), ``moment_max_nm``
-        (>= 0), ``moment_min_nm`` (<= 0), ``shear_max_n`` (the larger magnitude of both
-        senses and both sides of the point) [m, N·m, N].
+    tuple
+        The :class:`StaticEffects`, and arrays over the points: ``deflection_max_m`` (downward,
+        >= 0), ``moment_max_nm`` (>= 0), ``moment_min_nm`` (<= 0), ``shear_max_n`` (the larger
+        magnitude of both senses and both sides of the point) [m, N·m, N].
     """
-    _, placement, _ = _load_model(load_model, ruleset, alpha)
-    x, g, sl = _stack(il)
-    emax, emin = placement(x).extremes(g)
+    key, placement, notes = _load_model(load_model, ruleset, alpha)
+    emax, emin, sl = _extremes(il, placement)
     n = np.asarray(il.points_m).size
 
     def per_point(a: np.ndarray) -> np.ndarray:
         return a.reshape(-1, n)  # (sides, points): right then left of each point
 
     shear = np.vstack([per_point(emax[sl[2]]), -per_point(emin[sl[2]])])
-    return {
+    along = {
         "deflection_max_m": np.maximum(emax[sl[0]], 0.0),
         "moment_max_nm": np.maximum(per_point(emax[sl[1]]).max(axis=0), 0.0),
         "moment_min_nm": np.minimum(per_point(emin[sl[1]]).min(axis=0), 0.0),
         "shear_max_n": shear.max(axis=0),
     }
+    return _reduced(il, spans_m, emax, emin, sl, key, notes), along
 
 
 def lm71_effects(

@@ -17,7 +17,7 @@ from eurocheck.trains.static_models import (
     InfluenceArrays,
     lm71_effects,
     static_envelope,
-    static_envelope_along_deck,
+    static_envelope_and_along_deck,
     train_static_envelope,
 )
 
@@ -305,7 +305,8 @@ def test_along_deck_is_each_point_on_its_own(rules, model):
     """The envelope along the deck (one load placement for every point) equals, bit for bit,
     :func:`static_envelope` of each point's influence lines alone (the report's LM71 envelope
     was computed point by point before), on the two-span FE beam with supports among the
-    points (jumps of the shear there)."""
+    points (jumps of the shear there); the envelope that comes with it is
+    :func:`static_envelope`'s of all points."""
     import dataclasses
 
     from eurocheck import structure
@@ -314,7 +315,8 @@ def test_along_deck_is_each_point_on_its_own(rules, model):
     beam = structure.build_beam([L1, L2], [EI], [1.0e4], [pin(), pin(), pin()])
     pts = np.linspace(0.0, L1 + L2, 25)
     il = structure.influence_lines(beam, np.linspace(0.0, L1 + L2, 601), pts)
-    along = static_envelope_along_deck(il, model, rules)
+    whole, along = static_envelope_and_along_deck(il, model, rules, [L1, L2])
+    assert whole == static_envelope(il, model, rules, [L1, L2])
     for p in range(pts.size):
         one = dataclasses.replace(
             il,
