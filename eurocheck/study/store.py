@@ -45,6 +45,8 @@ from pathlib import Path
 from typing import Any
 
 import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
 
 from eurocheck.response import ENVELOPE_COLUMNS, statistic_over_realisations
 
@@ -183,9 +185,6 @@ def fragment(rows: list[dict[str, Any]]) -> bytes:
     one pandas wrote (a test compares them): float columns stay float (also when all NaN), None
     is null, and a text column with NaN for "none" goes through pandas.
     """
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
     columns = list(dict.fromkeys(k for row in rows for k in row))
     try:  # column by column from the values: a third of pandas' conversion of 120+ columns
         table = pa.table({c: pa.array([row.get(c) for row in rows]) for c in columns})
