@@ -563,7 +563,7 @@ def _ttbi_scope(docs: list[dict[str, Any]]) -> list[str]:
         )
     if all(o.irregularity == "none" for o in opts):
         out.append("The rails were smooth: no rail irregularity entered the TTBI rows.")
-    if all(o.contact == "rigid" for o in opts):
+    if rigid_contact_only(docs):
         out.append(
             "The wheel–rail contact was rigid: a wheel cannot lose contact, so the study says "
             "nothing about contact loss."
