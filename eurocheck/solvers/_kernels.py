@@ -333,6 +333,7 @@ if HAVE_NUMBA:
         std = work[4, 1]
         live = iwork[0]
         flag = iwork[1]
+        rk = work[4, 2]  # the window's steps of one row and one speed
         # window ranges as centre and half-width: max over the box of a y is a c + |a| h
         for j in range(m):
             for b in range(nb):
@@ -393,21 +394,28 @@ if HAVE_NUMBA:
                 for b in range(nb):
                     if not flag[b]:
                         continue
-                    h = hs[p, b]
-                    lo = ls[p, b]
-                    for k in range(min(cnt, n_steps[b] - nf + 1)):
-                        r = 0.0
-                        for j in range(m):
-                            r += Q[p, j] * buf[k, j, b]
-                        if use_st:
+                    # r_k = sum_j A_pj y_j(k), the window's steps together (SIMD over k:
+                    # buf is laid out speed, mode, step), summed over j in order as before
+                    n_k = min(cnt, n_steps[b] - nf + 1)
+                    for k in range(n_k):
+                        rk[k] = 0.0
+                    for j in range(m):
+                        a = Q[p, j]
+                        for k in range(n_k):
+                            rk[k] += a * buf[b, j, k]
+                    if use_st:
+                        for k in range(n_k):
                             i0 = ibuf[k, b]
                             if i0 < n_st - 1:
                                 w = wbuf[k, b]
-                                r += (1.0 - w) * T[i0, p] + w * T[i0 + 1, p]
+                                rk[k] += (1.0 - w) * T[i0, p] + w * T[i0 + 1, p]
                             elif i0 == n_st - 1:
-                                r += T[i0, p]
-                        h = max(h, r)
-                        lo = min(lo, r)
+                                rk[k] += T[i0, p]
+                    h = hs[p, b]
+                    lo = ls[p, b]
+                    for k in range(n_k):
+                        h = max(h, rk[k])
+                        lo = min(lo, rk[k])
                     hs[p, b] = h
                     ls[p, b] = lo
 
@@ -451,10 +459,10 @@ if HAVE_NUMBA:
         rr = np.zeros(nb)
         up = np.zeros(nb)
         dn = np.zeros(nb)
-        ybuf = np.zeros((WINDOW, m, nb))
-        work = np.zeros((5, max(m, 2), nb))
+        ybuf = np.zeros((nb, m, WINDOW))
+        work = np.zeros((5, max(m, 3), max(nb, WINDOW)))
         iwork = np.zeros((2, nb), dtype=np.int64)
-        abuf = np.zeros((WINDOW, m, nb))
+        abuf = np.zeros((nb, m, WINDOW))
         ibuf = np.zeros((WINDOW, nb), dtype=np.int64)
         wbuf = np.zeros((WINDOW, nb))
         ylo = np.zeros((m, nb))
@@ -549,8 +557,8 @@ if HAVE_NUMBA:
                 for b in range(nb):
                     yv = y[j, b]
                     av = qdd[j, b]
-                    ybuf[wk, j, b] = yv
-                    abuf[wk, j, b] = av
+                    ybuf[b, j, wk] = yv
+                    abuf[b, j, wk] = av
                     if wk == 0:
                         ylo[j, b] = yv
                         yhi[j, b] = yv
