@@ -122,7 +122,7 @@ def run_cmd(
             )
     except OutputFolderError as exc:
         err.print(f"eurocheck: {exc}; nothing was written.", markup=False)
-        sys.exit(2)
+        _finish(2)
     except CaseError as exc:
         for problem in exc.problems:  # one line each, never wrapped: file:line: key: message
             err.print(str(problem), markup=False, soft_wrap=True)
@@ -130,7 +130,7 @@ def run_cmd(
         err.print(
             f"eurocheck: {n} problem{'s' if n > 1 else ''} in the case file; nothing was written."
         )
-        sys.exit(2)
+        _finish(2)
     except KeyboardInterrupt:  # not "a check fails" (1): the shell's code for an interrupt
         err.print("eurocheck: interrupted; nothing was written.", markup=False)
         sys.exit(130)
@@ -290,12 +290,12 @@ _EXIT_WITHOUT_TEARDOWN = False
 
 
 def _finish(status: int) -> NoReturn:
-    """End a completed run with ``status``.
+    """End a completed run, or one refused before it started (bad input, 2), with ``status``.
 
-    From the installed command (:func:`entry`), every output is written and closed by now, so
-    the process ends at once (``os._exit`` after flushing the terminal streams): the interpreter's
-    teardown of numpy, pandas, pint, scipy and numba objects takes 0.3–0.5 s and does nothing a
-    user needs. In-process callers (tests, notebooks) get the usual ``SystemExit``."""
+    From the installed command (:func:`entry`), every output is written and closed by now (or
+    none was), so the process ends at once (``os._exit`` after flushing the terminal streams):
+    the interpreter's teardown of numpy, pandas, pint, scipy and numba objects takes 0.3–0.5 s
+    and does nothing a user needs. In-process callers (tests, notebooks) get the usual ``SystemExit``."""
     if _EXIT_WITHOUT_TEARDOWN:
         sys.stdout.flush()
         sys.stderr.flush()

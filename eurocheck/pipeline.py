@@ -23,10 +23,9 @@ from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from importlib import metadata
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from eurocheck import OUTPUT_FORMATS, __version__
 from eurocheck.case import (
@@ -76,7 +75,17 @@ from eurocheck.trains.catalogue import resolve_trains
 from eurocheck.trains.static_models import static_envelope, static_envelope_and_along_deck
 from eurocheck.trains.train import Train
 
-__all__ = ["OUTPUT_FILES", "Run", "RunError", "check_out_dir", "run_case", "write_outputs"]
+if TYPE_CHECKING:  # imported where the envelope tables are joined, after the solve
+    import pandas as pd
+
+__all__ = [
+    "OUTPUT_FILES",
+    "Run",
+    "RunError",
+    "check_out_dir",
+    "run_case",
+    "write_outputs",
+]
 
 #: Speed step of the refinement around resonant speeds [m/s]; the issue asks for ≤ 1 km/h.
 REFINE_STEP_MS = 1.0 / 3.6
@@ -115,6 +124,8 @@ class Run:
                 frames.append(r.reference_envelopes)
             if r.smooth_envelopes is not None:
                 frames.append(r.smooth_envelopes.assign(model=f"{r.model}-smooth"))
+        import pandas as pd
+
         df = (
             pd.concat(frames, ignore_index=True)
             if frames

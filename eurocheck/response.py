@@ -8,10 +8,12 @@ solvers; the envelope reports the largest *downward* deflection as a positive nu
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:  # imported where tables are made: checking a case file needs no pandas
+    import pandas as pd
 
 #: Columns every envelope table has (``envelopes.csv``, docs/user-guide.md); more may follow.
 ENVELOPE_COLUMNS = (
@@ -211,6 +213,8 @@ def statistic_over_realisations(rows: pd.DataFrame, statistic: str) -> pd.DataFr
     location in the realisation whose value is nearest the statistic. Row order: first
     appearance of each (model, train, speed). Rows without realisations are returned as they
     are."""
+    import pandas as pd
+
     if "realisation" not in rows.columns or rows["realisation"].isna().all():
         return rows
     groups = _groups(rows)
@@ -282,6 +286,8 @@ def _located_value(location_column: str, numeric: list[str]) -> str | None:
 
 def empty_envelope() -> pd.DataFrame:
     """An envelope table with the contract's columns and no rows."""
+    import pandas as pd
+
     return pd.DataFrame(
         {
             c: pd.Series(dtype="object" if c in ("model", "train") else "float64")

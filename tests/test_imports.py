@@ -101,3 +101,27 @@ def test_a_numba_moving_force_run_imports_neither_scipy_signal_nor_optimize(json
     assert (out / "results.json").is_file()
     assert "eurocheck.solvers._kernels" in loaded
     assert not [m for m in ("scipy.signal", "scipy.optimize") if m in loaded]
+
+
+def test_bad_input_is_answered_before_pandas_numba_or_the_solvers_load(tmp_path):
+    """A case-file error is answered from the case loader alone (file, line, key; exit 2):
+    neither the envelope tables' pandas (0.35 s to import) nor numba and the solvers."""
+    good = coarse_example_case("HSLM-A1")
+    path = tmp_path / "c.yaml"
+    path.write_text(good.replace("damping: 1 %", "damping: 1 kg", 1))
+    assert path.read_text() != good
+    proc = subprocess.run(
+        [sys.executable, "-c", PROBE, json.dumps([str(path), "--out", str(tmp_path / "o")])],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
+    )
+    *messages, modules = proc.stderr.strip().splitlines()
+    assert any("c.yaml:" in m and "bridge.damping" in m for m in messages), messages
+    assert not (tmp_path / "o").exists()
+    loaded = set(json.loads(modules))
+    assert "eurocheck.case" in loaded
+    assert not [
+        m for m in ("pandas", "numba", "eurocheck.solvers", "eurocheck.pipeline") if m in loaded
+    ]

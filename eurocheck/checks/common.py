@@ -4,13 +4,14 @@ and reading envelopes."""
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
-
-import pandas as pd
+from typing import TYPE_CHECKING, Any, Literal
 
 from eurocheck.checks.finding import Finding, Governing
 from eurocheck.checks.ruleset import Rule
 from eurocheck.response import Response
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "KMH",

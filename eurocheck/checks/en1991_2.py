@@ -13,10 +13,9 @@ import dataclasses
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from eurocheck.checks.common import (
     KMH,
@@ -30,6 +29,9 @@ from eurocheck.checks.context import CheckContext
 from eurocheck.checks.finding import Finding, Governing
 from eurocheck.checks.ruleset import RuleSet
 from eurocheck.response import Response
+
+if TYPE_CHECKING:  # pandas is imported where the envelope is read (not by speed_range)
+    import pandas as pd
 
 __all__ = [
     "MF_MODELS",
@@ -1059,6 +1061,8 @@ def check_design_load_effect(
         "deflection": ("deck_disp_static_max_m", "phi_dyn", "deck_disp_location_m", "m"),
         "moment": ("moment_static_max_nm", "phi_dyn_moment", None, "N·m"),
     }[effect]
+    import pandas as pd
+
     n0 = _n0(context, responses)
     df = dynamic_factor(context, ruleset)
     best: tuple[float, Response, pd.Series, float] | None = None

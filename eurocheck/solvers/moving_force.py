@@ -77,9 +77,9 @@ import concurrent.futures as cf
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from eurocheck.response import (
     ENVELOPE_COLUMNS,
@@ -94,6 +94,9 @@ from eurocheck.structure.beam import BeamModel, default_points
 from eurocheck.structure.influence import influence_lines
 from eurocheck.structure.modal import fe_mode_vectors, make_modes
 from eurocheck.trains.train import Train
+
+if TYPE_CHECKING:  # imported for the envelope table only, after the passages
+    import pandas as pd
 
 __all__ = [
     "DT_TOLERANCE",
@@ -647,6 +650,8 @@ def _passages(tables, speeds, mm, step, dg, backend, opts) -> list[tuple[np.ndar
 def _envelope_rows(tables, results, speeds, pts, model) -> pd.DataFrame:
     """The envelope: one row per (train, speed), train-major, columns ``ENVELOPE_COLUMNS`` then
     the locations of the moment and shear extremes and of the static deflection."""
+    import pandas as pd
+
     rows = [
         _envelope_row(tab, block[iv], v, pts, model)
         for tab, (block, _) in zip(tables, results, strict=True)
