@@ -14,7 +14,8 @@ that they are compared under the same machine load):
    at 1 km/h, 3 modes to the EN 1990 A2 cut-off), ``--format json,csv``, default ``--jobs``;
 2. the same with ``--jobs 1``;
 3. ``examples/box-girder-20m.yaml`` with all four outputs (report included);
-4. ``eurocheck --version``.
+4. ``eurocheck --version``;
+5. a case file with a typo (a mass for the damping ratio): the time to the located error.
 
 Each row prints the wall time, the peak resident memory of the process and, for case runs, the
 split the command itself reports with ``--timings`` (import, case + rules, model, solve,
@@ -59,15 +60,21 @@ TARGETS = {
     "sweep, json+csv, --jobs 1": 2.5,
     "box-girder-20m, all outputs": 4.0,
     "eurocheck --version": 0.3,
+    "bad input (exit 2)": float("nan"),  # not in the issue: how fast a typo is answered
 }
 
 
 def run_once(
-    args: list[str], cwd: Path, source: Path | None = None
+    args: list[str], cwd: Path, source: Path | None = None, refused: bool = False
 ) -> tuple[float, float, dict[str, float]]:
     """Wall time [s], peak RSS [MB] and the command's own time split of one run (of the source
-    tree ``source`` when given, put first on the path)."""
+    tree ``source`` when given, put first on the path); ``refused``: the case is bad input, and
+    the run must end with exit status 2."""
     env = {**os.environ, "SOURCE_DATE_EPOCH": "0"}
+    # A user's install has its bytecode (pip compiles it on install; an editable install writes
+    # it on the first run). This project's sandbox sets PYTHONDONTWRITEBYTECODE, under which
+    # every run compiled eurocheck's own 50 modules from source again (0.16 s a run).
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     if source is not None:
         env["PYTHONPATH"] = str(source)
     with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err_file:
@@ -84,7 +91,7 @@ def run_once(
         proc.returncode = os.waitstatus_to_exitcode(status)
         err_file.seek(0)
         err = err_file.read()
-    if proc.returncode not in (0, 1):
+    if proc.returncode not in ((2,) if refused else (0, 1)):
         raise SystemExit(f"eurocheck {' '.join(args)} failed ({proc.returncode}):\n{err}")
     split: dict[str, float] = {}
     for line in err.splitlines():
@@ -93,14 +100,21 @@ def run_once(
     return wall, usage.ru_maxrss / 1024.0, split
 
 
-def bench(name: str, args: list[str], cwd: Path, repeat: int, against: Path | None = None) -> dict:
+def bench(
+    name: str,
+    args: list[str],
+    cwd: Path,
+    repeat: int,
+    against: Path | None = None,
+    refused: bool = False,
+) -> dict:
     """Median row of ``repeat`` runs; with ``against``, that tree's runs alternate with these
     (same load for both) and come back as ``row["against"]``."""
     runs, other = [], []
     for _ in range(repeat):
-        runs.append(run_once(args, cwd))
+        runs.append(run_once(args, cwd, refused=refused))
         if against is not None:
-            other.append(run_once(args, cwd, against))
+            other.append(run_once(args, cwd, against, refused))
     row = _row(name, runs)
     if against is not None:
         row["against"] = _row(name, other)
@@ -138,6 +152,8 @@ def main() -> None:
         text = SWEEP.replace("step: 1 km/h", "step: 20 km/h") if a.quick else SWEEP
         case.write_text(text, encoding="utf-8")
         box = ROOT / "examples" / "box-girder-20m.yaml"
+        bad = tmp / "bad.yaml"  # a mass where a damping ratio belongs: refused, file:line: key
+        bad.write_text(SWEEP.replace("damping: 1 %", "damping: 1 kg"), encoding="utf-8")
         for source in (None, against) if against is not None else (None,):
             # untimed: numba compiles the kernels into a fresh tree's cache on its first run
             run_once([str(case), "--out", str(tmp / "w"), "--format", "json", "-q"], tmp, source)
@@ -174,13 +190,23 @@ def main() -> None:
                 against,
             ),
             bench("eurocheck --version", ["--version"], tmp, repeat, against),
+            bench(
+                "bad input (exit 2)",
+                [str(bad), "--out", str(tmp / "d"), "-q"],
+                tmp,
+                repeat,
+                against,
+                refused=True,
+            ),
         ]
-    print(f"whole process, median of {repeat} (cores: {os.cpu_count()})")
+    load = " ".join(f"{x:.2f}" for x in os.getloadavg())
+    print(f"whole process, median of {repeat} (cores: {os.cpu_count()}; load average {load})")
     print(f"{'case':34s} {'median':>8s} {'min':>8s} {'target':>8s} {'peak RSS':>9s}")
     for r in rows:
         target = TARGETS[r["name"]]
+        wanted = "       -" if target != target else f"{target:7.1f}s"  # NaN: no target
         print(
-            f"{r['name']:34s} {r['median_s']:7.2f}s {r['min_s']:7.2f}s {target:7.1f}s "
+            f"{r['name']:34s} {r['median_s']:7.2f}s {r['min_s']:7.2f}s {wanted} "
             f"{r['rss_mb']:7.0f}MB"
         )
     if against is not None:
