@@ -41,13 +41,17 @@ __all__ = [
     "deck_acceleration",
     "deck_envelopes",
     "deflection_phi",
+    "draws",
     "enhancement",
+    "has_deck_points",
     "irregularity",
+    "irregularity_parts",
     "mode_shapes",
     "model_comparison",
     "realisation_scatter",
     "style_context",
     "time_history",
+    "ttbi_panel_list",
     "ttbi_panels",
 ]
 
@@ -356,6 +360,20 @@ def _speed_axis(ax: Any) -> None:
 # --------------------------------------------------------------------------------- figures
 
 
+def draws(figure: Any, args: Sequence[Any]) -> bool:
+    """Whether the figure function ``figure`` draws something for ``args`` (its arguments):
+    false only for the figures that can be empty, by the test each of them applies first."""
+    if figure is deck_envelopes:
+        return has_deck_points(*args)
+    if figure is ttbi_panels:
+        return bool(ttbi_panel_list(*args))
+    if figure is irregularity:
+        return any(irregularity_parts(*args))
+    if figure is realisation_scatter:
+        return bool(realisation_panels(*args))
+    return True
+
+
 def bridge_sketch(
     spans_m: Sequence[float],
     supports: Sequence[Mapping[str, Any]] | None,
@@ -567,6 +585,11 @@ def deflection_phi(env: pd.DataFrame, prefix: str) -> str:
     return to_svg(fig, prefix)
 
 
+def has_deck_points(along: Mapping[str, Any], *_: Any) -> bool:
+    """Whether :func:`deck_envelopes` has a line to draw: two output points or more."""
+    return np.asarray(along.get("x_m", []), dtype=float).size >= 2
+
+
 def deck_envelopes(
     along: Mapping[str, Any],
     spans_m: Sequence[float],
@@ -581,9 +604,9 @@ def deck_envelopes(
     ``along`` holds ``x_m`` and the arrays of :meth:`eurocheck.response.PointEnvelopes.along_deck`
     (SI); ``static`` (optional) ``deflection_max_m``, ``moment_max_nm``, ``moment_min_nm``.
     """
-    x = np.asarray(along.get("x_m", []), dtype=float)
-    if x.size < 2:
+    if not has_deck_points(along):
         return None
+    x = np.asarray(along["x_m"], dtype=float)
     fig, axes = _figure(4.3, 2, 2, sharex=True)
     supports = np.concatenate([[0.0], np.cumsum([float(s) for s in spans_m])])
     dyn = {"color": ENVELOPE_COLOR, "lw": 1.5, "zorder": 5}
@@ -764,16 +787,9 @@ def time_history(
     return to_svg(fig, prefix)
 
 
-def ttbi_panels(
-    env: pd.DataFrame,
-    limits: Mapping[str, Sequence[Limit]],
-    prefix: str,
-) -> str | None:
-    """TTBI results against speed: wheel–rail force, ΔQ/Q0, contact loss, car-body acceleration.
-
-    Panels are drawn only for the columns that hold values; ``limits`` maps a column to its
-    limit lines. Returns ``None`` if there is nothing to draw.
-    """
+def ttbi_panel_list(env: pd.DataFrame, *_: Any) -> list[tuple[str, str, str]]:
+    """The panels :func:`ttbi_panels` draws: (column, title, y label) of each column that
+    holds values (``force``: the wheel–rail force envelope, from its max and min columns)."""
     panels = []
     if {"wheel_force_max_n", "wheel_force_min_n"} <= set(env.columns) and env[
         "wheel_force_max_n"
@@ -786,6 +802,20 @@ def ttbi_panels(
     ):
         if col in env.columns and env[col].notna().any():
             panels.append((col, title, ylabel))
+    return panels
+
+
+def ttbi_panels(
+    env: pd.DataFrame,
+    limits: Mapping[str, Sequence[Limit]],
+    prefix: str,
+) -> str | None:
+    """TTBI results against speed: wheel–rail force, ΔQ/Q0, contact loss, car-body acceleration.
+
+    Panels are drawn only for the columns that hold values; ``limits`` maps a column to its
+    limit lines. Returns ``None`` if there is nothing to draw.
+    """
+    panels = ttbi_panel_list(env)
     if not panels:
         return None
     nrows = math.ceil(len(panels) / 2)
@@ -827,14 +857,23 @@ def ttbi_panels(
     return to_svg(fig, prefix)
 
 
-def irregularity(irr: Mapping[str, Any], prefix: str) -> str | None:
-    """The rail irregularity profile used and its PSD against the target spectrum."""
+def irregularity_parts(irr: Mapping[str, Any], *_: Any) -> tuple[bool, bool]:
+    """Which panels :func:`irregularity` draws: (the profile, its PSD), where they have data."""
     x, z = irr.get("x_m"), irr.get("z_m")
     k, psd = irr.get("psd_k_cpm"), irr.get("psd_m3")
-    has_prof = x is not None and z is not None and len(x) > 1
-    has_psd = k is not None and psd is not None and len(k) > 1
+    return (
+        x is not None and z is not None and len(x) > 1,
+        k is not None and psd is not None and len(k) > 1,
+    )
+
+
+def irregularity(irr: Mapping[str, Any], prefix: str) -> str | None:
+    """The rail irregularity profile used and its PSD against the target spectrum."""
+    has_prof, has_psd = irregularity_parts(irr)
     if not (has_prof or has_psd):
         return None
+    x, z = irr.get("x_m"), irr.get("z_m")
+    k, psd = irr.get("psd_k_cpm"), irr.get("psd_m3")
     ncols = int(has_prof) + int(has_psd)
     fig, axes = _figure(2.6, 1, ncols)
     col = 0
@@ -908,6 +947,11 @@ REALISATION_PANELS = (
 )
 
 
+def realisation_panels(rows: pd.DataFrame, *args: Any, **kwargs: Any) -> list[Any]:
+    """The panels :func:`realisation_scatter` draws for these ``rows`` (none: no figure)."""
+    return [p for p in REALISATION_PANELS if p[0] in rows and rows[p[0]].notna().any()]
+
+
 def realisation_scatter(
     rows: pd.DataFrame,
     statistic_rows: pd.DataFrame,
@@ -922,7 +966,7 @@ def realisation_scatter(
     ``rows`` and ``reference`` hold one row per (train, speed, realisation); the
     ``*_statistic`` frames one per (train, speed). Returns ``None`` if there is nothing to draw.
     """
-    panels = [p for p in REALISATION_PANELS if p[0] in rows and rows[p[0]].notna().any()]
+    panels = realisation_panels(rows)
     if not panels:
         return None
     nrows = math.ceil(len(panels) / 2)

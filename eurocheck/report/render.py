@@ -17,7 +17,7 @@ import hashlib
 import math
 import os
 import re
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from datetime import UTC, datetime
 from html import escape as html_escape
@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 
 from eurocheck.checks.finding import Finding, Governing
+from eurocheck.report import timing
 from eurocheck.report.style import fmt, fmt_fixed, is_number
 from eurocheck.resources import templates_dir
 from eurocheck.results import Results, RuleRow
@@ -406,18 +407,50 @@ def _phi_pp(results: Results) -> float | None:
 
 
 class _Figures:
-    """Numbered figures with captions."""
+    """Numbered figures with captions, each added as a job and drawn later, all at once.
+
+    :meth:`add` numbers the figure and returns its entry of the context at once (``None``
+    for a figure with nothing to draw); its SVG text is filled in by :meth:`fill`, from the
+    :class:`~eurocheck.report.drawing.Drawing` that :meth:`start` began.
+    """
 
     def __init__(self) -> None:
-        self.n = 0
+        self.entries: list[dict[str, Any]] = []
+        self.jobs: list[Any] = []
 
-    def add(self, svg: str | None, caption: str) -> dict[str, Any] | None:
-        if svg is None:
+    def add(
+        self, draw: Callable[..., str | None], args: tuple[Any, ...], caption: str
+    ) -> dict[str, Any] | None:
+        """Add the figure ``draw(*args)``, a function of :mod:`eurocheck.report.figures`."""
+        from eurocheck.report import figures as F
+        from eurocheck.report.drawing import FigureJob
+
+        if not F.draws(draw, args):
             return None
-        self.n += 1
-        label = html_escape(f"Figure {self.n}. {caption}", quote=True)
-        svg = svg.replace("<svg ", f'<svg aria-label="{label}" ', 1)
-        return {"svg": svg, "caption": caption, "number": self.n, "id": f"fig{self.n}"}
+        n = len(self.entries) + 1
+        label = html_escape(f"Figure {n}. {caption}", quote=True)
+        entry = {"svg": None, "caption": caption, "number": n, "id": f"fig{n}", "label": label}
+        self.entries.append(entry)
+        self.jobs.append(FigureJob(draw.__name__, draw, args))
+        return entry
+
+    def start(self) -> Any:
+        """Start drawing the figures (a :class:`~eurocheck.report.drawing.Drawing`)."""
+        from eurocheck.report.drawing import Drawing
+
+        return Drawing(self.jobs)
+
+    def svg(self, drawing: Any, i: int) -> str:
+        """The SVG text of figure ``i`` (0-based) as the HTML inlines it (labelled)."""
+        svg = drawing.svg(i)
+        if svg is None:  # F.draws said it draws: the two disagree
+            raise RuntimeError(f"figure {self.jobs[i].name} drew nothing")
+        return svg.replace("<svg ", f'<svg aria-label="{self.entries[i]["label"]}" ', 1)
+
+    def fill(self, drawing: Any) -> None:
+        """Put every figure's SVG text into its entry (waits for the drawing)."""
+        for i, entry in enumerate(self.entries):
+            entry["svg"] = self.svg(drawing, i)
 
 
 def _train_table(env: pd.DataFrame) -> list[dict[str, str]]:
@@ -525,14 +558,16 @@ def _response_figures(
         }
     out = [
         figs.add(
-            F.deck_acceleration(env, acc_limit, res_kmh, gov, f"acc-{model}"),
+            F.deck_acceleration,
+            (env, acc_limit, res_kmh, gov, f"acc-{model}"),
             f"{model}: peak deck acceleration against speed, {env['train'].nunique()} trains "
             "(thin lines), envelope (bold)"
             + clause
             + ("; ticks along the top: resonant speeds refined." if res_kmh else "."),
         ),
         figs.add(
-            F.deflection_phi(env, f"defl-{model}"),
+            F.deflection_phi,
+            (env, f"defl-{model}"),
             f"{model}: peak deflection and dynamic increment φ′dyn against speed.",
         ),
     ]
@@ -554,7 +589,8 @@ def _response_figures(
     )
     out.append(
         figs.add(
-            F.deck_envelopes(along, spans, static, acc_limit, f"deck-env-{model}"),
+            F.deck_envelopes,
+            (along, spans, static, acc_limit, f"deck-env-{model}"),
             f"{model}: envelopes along the deck, at every output point the maximum and "
             "minimum over all trains and speeds (dynamic; the static crawl values dash-dotted)"
             + (f", and the acceleration limit of {acc_f.clause}" if acc_limit and acc_f else "")
@@ -606,7 +642,8 @@ def _enhancement_figure(results: Results, resp: Response, figs: _Figures) -> dic
             }
         )
     return figs.add(
-        F.enhancement(env, phi_pp, big, f"enh-{model}", effects),
+        F.enhancement,
+        (env, phi_pp, big, f"enh-{model}", effects),
         f"{model}: dynamic enhancement (1 + φ′dyn + φ″/2) against the dynamic factor "
         f"{sym} of the static load models (EN 1991-2 6.4.6.5(3))"
         + (
@@ -641,9 +678,8 @@ def _history_figure(resp: Response, acc_f: Finding | None, figs: _Figures) -> di
         return None
     title = f"{h.train} at {h.speed_kmh:.1f} km/h, x = {h.location_m:.2f} m"
     return figs.add(
-        F.time_history(
-            h.t_s, h.deck_acc_ms2, h.deck_disp_m, title, _limit_from(acc_f), f"th-{resp.model}"
-        ),
+        F.time_history,
+        (h.t_s, h.deck_acc_ms2, h.deck_disp_m, title, _limit_from(acc_f), f"th-{resp.model}"),
         f"{resp.model}: time histories at the governing speed ({title}): {h.quantity}.",
     )
 
@@ -689,11 +725,9 @@ def _ttbi_figure(results: Results, resp: Response, figs: _Figures) -> dict[str, 
             ]
         elif _limit_from(cb):
             lims["car_body_acc_max_ms2"] = [_limit_from(cb)]
-    ttbi = F.ttbi_panels(resp.envelopes, lims, f"ttbi-{resp.model}")
-    if not ttbi:
-        return None
     return figs.add(
-        ttbi,
+        F.ttbi_panels,
+        (resp.envelopes, lims, f"ttbi-{resp.model}"),
         f"{resp.model}: vehicle–track–bridge interaction results against speed, with the limits of the findings.",
     )
 
@@ -703,12 +737,10 @@ def _irregularity_figure(
 ) -> dict[str, Any] | None:
     from eurocheck.report import figures as F
 
-    svg = F.irregularity(irr, f"irr-{model}")
-    if not svg:
-        return None
     seed = f" (seed {irr['seed']})" if irr.get("seed") is not None else ""
     return figs.add(
-        svg,
+        F.irregularity,
+        (irr, f"irr-{model}"),
         f"{model}: rail irregularity profile used{seed} and its PSD against the target spectrum.",
     )
 
@@ -773,20 +805,21 @@ def _realisation_figure(resp: Response, figs: _Figures) -> dict[str, Any] | None
 
     statistic = str(resp.info.get("statistic_name", "max"))
     ref_stat = None if ref is None else statistic_over_realisations(ref, statistic)
-    svg = F.realisation_scatter(
-        rows if rows is not None else resp.envelopes,
-        resp.envelopes,
-        statistic,
-        f"real-{resp.model}",
-        reference=ref,
-        reference_statistic=ref_stat,
-    )
-    if not svg:
-        return None
     what = "every realisation of the rail profile (dots) and the statistic the findings use"
     if ref is not None:
         what += ", on the bridge and on the same track without the bridge (crosses, dashed)"
-    return figs.add(svg, f"{resp.model}: running safety and comfort against speed: {what}.")
+    return figs.add(
+        F.realisation_scatter,
+        (
+            rows if rows is not None else resp.envelopes,
+            resp.envelopes,
+            statistic,
+            f"real-{resp.model}",
+            ref,
+            ref_stat,
+        ),
+        f"{resp.model}: running safety and comfort against speed: {what}.",
+    )
 
 
 def _reference_table(resp: Response) -> dict[str, Any] | None:
@@ -848,7 +881,8 @@ def _mode_groups(
             fig = None
             if resp is not None and resp.modes.shapes is not None and np.size(resp.modes.shapes):
                 fig = figs.add(
-                    F.mode_shapes(
+                    F.mode_shapes,
+                    (
                         resp.modes.x_m,
                         resp.modes.shapes,
                         resp.modes.frequencies_hz,
@@ -916,16 +950,27 @@ def build_context(results: Results, responses: Sequence[Response]) -> dict[str, 
     responses
         The responses of the models that ran (for the curves, modes and time histories).
     """
+    ctx, figs = _planned_context(results, responses)
+    with timing.phase("figures"), figs.start() as drawing:
+        figs.fill(drawing)
+    return ctx
+
+
+def _planned_context(
+    results: Results, responses: Sequence[Response]
+) -> tuple[dict[str, Any], _Figures]:
+    """The context of :func:`build_context` with its figures planned, not drawn yet."""
+    figs = _Figures()
     iso, date = _date(results)
     findings = _finding_rows(results.checks)
     counts = {s: sum(1 for c in results.checks if c.status == s) for s in STATUS_ORDER}
     verdict = results.verdict
     name = results.name or "Unnamed case"
-    figures = _figures(results, responses)
+    figures = _figures(results, responses, figs)
     dfac = results.dynamic_factor
     phi_pp = _phi_pp(results)
     rules = _rule_rows(results.rules)
-    return {
+    ctx = {
         "title": f"{name}: dynamic analysis report",
         "name": name,
         "project": "",  # results.json has no project field (yet)
@@ -968,36 +1013,33 @@ def build_context(results: Results, responses: Sequence[Response]) -> dict[str, 
             dict.fromkeys(str(t) for r in responses for t in r.envelopes["train"].unique())
         ),
     }
+    return ctx, figs
 
 
-def _figures(results: Results, responses: Sequence[Response]) -> dict[str, Any]:
-    """The numbered figures, in document order: sketch, modes, each model, comparison."""
+def _figures(results: Results, responses: Sequence[Response], figs: _Figures) -> dict[str, Any]:
+    """The numbered figures, in document order: sketch, modes, each model, comparison (added
+    to ``figs``, not drawn yet)."""
     from eurocheck.report import figures as F
 
-    figs = _Figures()
-    with F.style_context():
-        sketch = None
-        if results.bridge is not None:
-            el, n_el = _mesh(results)
-            sketch = figs.add(
-                F.bridge_sketch(
-                    results.bridge.spans_m,
-                    results.case.get("bridge", {}).get("supports"),
-                    el,
-                    n_el,
-                ),
-                "Elevation: spans, supports and the finite-element mesh (to scale horizontally).",
-            )
-        mode_groups = _mode_groups(results, responses, figs)
-        models = [_model_section(results, r, figs) for r in responses]
-        comparison = None
-        nonempty = {r.model: r.envelopes for r in responses if len(r.envelopes)}
-        if len(nonempty) > 1:
-            first = results.finding(f"{DECK_ACC_ID}[{next(iter(nonempty))}]")
-            comparison = figs.add(
-                F.model_comparison(nonempty, _limit_from(first), "compare"),
-                "Comparison of the models: peak deck acceleration and deflection, each the envelope over all trains.",
-            )
+    sketch = None
+    if results.bridge is not None:
+        el, n_el = _mesh(results)
+        sketch = figs.add(
+            F.bridge_sketch,
+            (results.bridge.spans_m, results.case.get("bridge", {}).get("supports"), el, n_el),
+            "Elevation: spans, supports and the finite-element mesh (to scale horizontally).",
+        )
+    mode_groups = _mode_groups(results, responses, figs)
+    models = [_model_section(results, r, figs) for r in responses]
+    comparison = None
+    nonempty = {r.model: r.envelopes for r in responses if len(r.envelopes)}
+    if len(nonempty) > 1:
+        first = results.finding(f"{DECK_ACC_ID}[{next(iter(nonempty))}]")
+        comparison = figs.add(
+            F.model_comparison,
+            (nonempty, _limit_from(first), "compare"),
+            "Comparison of the models: peak deck acceleration and deflection, each the envelope over all trains.",
+        )
     return {
         "sketch": sketch,
         "mode_groups": mode_groups,
@@ -1045,9 +1087,10 @@ def html_from_context(ctx: dict[str, Any]) -> str:
     """Fill the templates with a :func:`build_context` context (the figures already drawn)."""
     import markupsafe
 
-    for f in _all_figures(ctx):
-        f["svg"] = markupsafe.Markup(f["svg"])
-    return render_template("report.html.j2", ctx)
+    with timing.phase("html"):
+        for f in _all_figures(ctx):
+            f["svg"] = markupsafe.Markup(f["svg"])
+        return render_template("report.html.j2", ctx)
 
 
 def render_template(name: str, ctx: dict[str, Any], css: Sequence[str] = ("report.css",)) -> str:
@@ -1102,13 +1145,76 @@ def svg_as_images(html: str) -> str:
     return _FIG_SVG_RE.sub(_figure_as_image, html)
 
 
-def layout_pdf(html: str) -> Any:
-    """Lay the report HTML out in pages (a WeasyPrint document, not written yet)."""
+def _weasyprint() -> Any:
+    """The weasyprint module, or :class:`ReportError` saying how to get it."""
     try:
         import weasyprint
     except (ImportError, OSError) as exc:  # OSError: Pango/fonts missing on a headless host
         raise ReportError(_no_weasyprint("report.pdf", exc)) from exc
-    return weasyprint.HTML(string=svg_as_images(html), base_url=str(templates_dir())).render()
+    return weasyprint
+
+
+def layout_pdf(html: str, url_fetcher: Any = None) -> Any:
+    """Lay the report HTML out in pages (a WeasyPrint document, not written yet).
+
+    ``url_fetcher``: WeasyPrint's, unless given (:func:`figure_fetcher` serves the figures of
+    an HTML whose images are references to figures still being drawn).
+    """
+    weasyprint = _weasyprint()
+    kw = {} if url_fetcher is None else {"url_fetcher": url_fetcher}
+    with timing.weasyprint_steps():
+        doc = weasyprint.HTML(
+            string=svg_as_images(html), base_url=str(templates_dir()), **kw
+        ).render()
+    error = getattr(url_fetcher, "error", None)
+    if error is not None:  # WeasyPrint turns a failed fetch into a warning: raise it
+        raise error
+    return doc
+
+
+#: URL of the figure ``i`` (0-based) in the HTML WeasyPrint lays out while the figures are drawn.
+FIGURE_URL = "eurocheck-figure:"
+
+
+def figure_fetcher(svg_bytes: Callable[[int], bytes]) -> Any | None:
+    """A WeasyPrint URL fetcher that answers ``eurocheck-figure:<i>`` with ``svg_bytes(i)``.
+
+    It is asked for a figure when WeasyPrint builds the image's box, after parsing the HTML
+    and applying the styles: the figures can still be drawing until then. ``None`` where
+    WeasyPrint has no ``URLFetcher`` class (before version 70), whose fetchers were
+    functions: there the figures go in as data URIs once drawn. An error while answering is
+    kept (WeasyPrint would log a missing image) and raised by :func:`layout_pdf`.
+    """
+    try:
+        from weasyprint.urls import URLFetcher, URLFetcherResponse
+    except ImportError:
+        return None
+
+    class FigureFetcher(URLFetcher):  # type: ignore[misc, valid-type]
+        error: BaseException | None = None
+
+        def fetch(self, url: str, headers: Any = None) -> Any:
+            if not url.startswith(FIGURE_URL):
+                return super().fetch(url, headers)
+            try:
+                body = svg_bytes(int(url[len(FIGURE_URL) :]))
+            except Exception as exc:
+                self.error = exc
+                raise
+            return URLFetcherResponse(url, body, {"Content-Type": "image/svg+xml"})
+
+    return FigureFetcher()
+
+
+def _layout_while_drawing(ctx: dict[str, Any], figs: _Figures, drawing: Any) -> Any:
+    """Lay the PDF out while the figures are drawn: its HTML refers to them by URL."""
+    fetcher = figure_fetcher(lambda i: figs.svg(drawing, i).encode("utf-8"))
+    if fetcher is None:
+        figs.fill(drawing)
+        return layout_pdf(html_from_context(ctx))
+    for i, entry in enumerate(figs.entries):  # the <img> that svg_as_images would write
+        entry["svg"] = f'<img class="fig" alt="{entry["label"]}" src="{FIGURE_URL}{i}">'
+    return layout_pdf(html_from_context(ctx), fetcher)
 
 
 def _drop_first_subsetter(base: type) -> type:
@@ -1132,9 +1238,10 @@ def _drop_first_subsetter(base: type) -> type:
                     or (tag == "kern" and not o.legacy_kern and "GPOS" in font)
                 )
             ]
-            for tag in drop:
-                del font[tag]
-            super().subset(font)
+            with timing.phase("pdf font subsetting"):
+                for tag in drop:
+                    del font[tag]
+                super().subset(font)
 
     return Subsetter
 
@@ -1169,12 +1276,8 @@ def _fast_font_subset() -> Iterator[None]:
 def write_pdf(doc: Any, html: str, path: Path, iso_date: str) -> None:
     """Write the laid-out document ``doc`` of ``html`` (its hash is the PDF identifier)."""
     ident = hashlib.sha256(html.encode("utf-8")).hexdigest()[:32].encode("ascii")
-    with _source_date_epoch(iso_date), _fast_font_subset():
+    with _source_date_epoch(iso_date), _fast_font_subset(), timing.weasyprint_steps():
         doc.write_pdf(path, pdf_identifier=ident)
-
-
-def _write_pdf(html: str, path: Path, iso_date: str) -> None:
-    write_pdf(layout_pdf(html), html, path, iso_date)
 
 
 def _no_weasyprint(name: str, exc: BaseException) -> str:
@@ -1220,9 +1323,15 @@ def write_report(
         return []
     if "pdf" in wanted:  # fail early, before the figures are drawn
         require_pdf_writer()
-    html = render_html(results, responses)
+    ctx, figs = _planned_context(results, responses)
+    doc = None
+    with figs.start() as drawing:  # in worker processes, while WeasyPrint starts on the text
+        if "pdf" in wanted:
+            doc = _layout_while_drawing(ctx, figs, drawing)
+        figs.fill(drawing)
+    html = html_from_context(ctx)
     iso_date, _ = _date(results)
-    return write_html_pdf(html, Path(out_dir), wanted, iso_date)
+    return write_html_pdf(html, Path(out_dir), wanted, iso_date, doc=doc)
 
 
 def require_pdf_writer(name: str = "report.pdf") -> None:
@@ -1234,11 +1343,17 @@ def require_pdf_writer(name: str = "report.pdf") -> None:
 
 
 def write_html_pdf(
-    html: str, out_dir: Path, formats: Sequence[str], iso_date: str, stem: str = "report"
+    html: str,
+    out_dir: Path,
+    formats: Sequence[str],
+    iso_date: str,
+    stem: str = "report",
+    doc: Any = None,
 ) -> list[Path]:
     """Write ``stem.html`` and/or ``stem.pdf`` (as ``formats`` ask) of ``html`` into ``out_dir``.
 
-    The PDF is dated ``iso_date`` (its fonts too), so the same HTML gives the same PDF bytes.
+    The PDF is dated ``iso_date`` (its fonts too), so the same HTML gives the same PDF bytes;
+    ``doc``: the PDF pages already laid out from ``html`` (:func:`layout_pdf`), if they are.
     Returns the files written, in the order html, pdf.
     """
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -1249,6 +1364,6 @@ def write_html_pdf(
         written.append(p)
     if "pdf" in formats:
         p = out_dir / f"{stem}.pdf"
-        _write_pdf(html, p, iso_date)
+        write_pdf(layout_pdf(html) if doc is None else doc, html, p, iso_date)
         written.append(p)
     return written

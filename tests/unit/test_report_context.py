@@ -14,7 +14,13 @@ import pytest
 from eurocheck.checks.finding import Finding
 from eurocheck.report import ReportError, build_context, render_html, write_report
 from eurocheck.report import figures as F
-from eurocheck.report.render import ANNEX_C_ID, DECK_ACC_ID, _finding_rows, finding_display
+from eurocheck.report.render import (
+    ANNEX_C_ID,
+    DECK_ACC_ID,
+    _finding_rows,
+    _planned_context,
+    finding_display,
+)
 from eurocheck.report.style import fmt
 from eurocheck.results import Results
 from tests.fixtures.report_case import multi_case, simple_case
@@ -109,24 +115,17 @@ def test_findings_failed_first_and_reasons_kept() -> None:
             assert f["reason"]
 
 
-def test_deck_acceleration_limit_line_comes_from_the_finding(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
+def test_deck_acceleration_limit_line_comes_from_the_finding() -> None:
     res, resp = simple_case()
     acc_id = f"{DECK_ACC_ID}[moving-force]"
     acc = dataclasses.replace(res.finding(acc_id), limit=4.2)
     res = dataclasses.replace(res, checks=[acc if c.id == acc_id else c for c in res.checks])
-    seen = []
-    real = F.deck_acceleration
-
-    def spy(env, limit, *args, **kwargs):  # type: ignore[no-untyped-def]
-        seen.append(limit)
-        return real(env, limit, *args, **kwargs)
-
-    monkeypatch.setattr(F, "deck_acceleration", spy)
-    build_context(res, resp)
+    _, figs = _planned_context(res, resp)  # the figures' jobs: what each will be drawn with
+    seen = [job.args[1] for job in figs.jobs if job.draw is F.deck_acceleration]
     assert [lim.value for lim in seen] == [4.2]
     assert acc.clause in seen[0].label
+    drawn = build_context(res, resp)["models"][0]["figures"][0]["svg"]  # drawn by a worker
+    assert ">limit 4.2 m/s² (" in drawn  # the legend entry of the limit line
 
 
 def test_minimal_results_render() -> None:
