@@ -6,6 +6,7 @@ run could not complete (message on stderr, nothing half-written).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -78,7 +79,7 @@ def main() -> None:
     "--timings",
     is_flag=True,
     help="print where the time went (import, case + rules, model, solve, checks, results, "
-    "outputs) as a JSON line on stderr",
+    "outputs, and the report's phases: each figure, HTML, PDF steps) as a JSON line on stderr",
 )
 def run_cmd(
     case: Path, out: Path | None, jobs: int, quiet: bool, formats: str, timings: bool
@@ -102,18 +103,21 @@ def run_cmd(
         t_load = time.perf_counter()
         loaded = load_case(case)  # answer bad input at once, before the solvers are imported
         t_load = time.perf_counter() - t_load
-        from eurocheck.pipeline import check_out_dir, run_case, write_outputs
+        from eurocheck.pipeline import StepClock, check_out_dir, run_case, write_outputs
 
         t_imported = time.perf_counter()
         out_dir = check_out_dir(case, out)  # never start an analysis whose outputs can't land
         with ProgressBar(err, quiet, "passages", delay_s=1.0) as bar:
             run = run_case(case, case=loaded, jobs=jobs, progress=bar.update if bar else None)
         t_outputs = time.perf_counter()
-        written = write_outputs(run, out_dir, wanted)
+        phases = StepClock()
+        with _report_phases(phases if timings else None, wanted):
+            written = write_outputs(run, out_dir, wanted)
         if timings:
             split = {"import": t_imported - IMPORTED_AT - t_load, **run.timings}
             split["case + rules"] = split.get("case + rules", 0.0) + t_load
             split["outputs"] = time.perf_counter() - t_outputs
+            split.update(phases.seconds)  # within outputs: "report: figures", ...
             split["total"] = time.perf_counter() - IMPORTED_AT
             err.print(
                 "timings: " + json.dumps({k: round(v, 4) for k, v in split.items()}),
@@ -148,6 +152,15 @@ def run_cmd(
     if not quiet:
         _summary(err, run, written, time.perf_counter() - start)
     _finish(run.exit_status)
+
+
+def _report_phases(clock, formats: list[str]):
+    """Record the report's phases into ``clock`` (``--timings``) when a report is written."""
+    if clock is None or not any(f in ("pdf", "html") for f in formats):
+        return contextlib.nullcontext()
+    from eurocheck.report.timing import recording
+
+    return recording(clock)
 
 
 def _env_debug() -> bool:
