@@ -125,3 +125,13 @@ def test_bad_input_is_answered_before_pandas_numba_or_the_solvers_load(tmp_path)
     assert not [
         m for m in ("pandas", "numba", "eurocheck.solvers", "eurocheck.pipeline") if m in loaded
     ]
+
+
+def test_timing_a_json_csv_run_loads_no_report_module(tmp_path):
+    """``--timings`` records the report's phases only when a report is written."""
+    path = tmp_path / "c.yaml"
+    path.write_text(coarse_example_case("HSLM-A1"))
+    args = [str(path), "--out", str(tmp_path / "o"), "--format", "json,csv", "-q", "--timings"]
+    loaded = loaded_by(*args)
+    assert (tmp_path / "o" / "results.json").is_file()
+    assert not [m for m in ("matplotlib", "weasyprint", "eurocheck.report") if m in loaded]
