@@ -55,6 +55,9 @@ analysis:
   models: [moving-force]
 """
 
+#: Prefix of the report's phases in the command's --timings (eurocheck.report.timing.PREFIX).
+REPORT = "report: "
+
 TARGETS = {
     "sweep, json+csv, default jobs": 1.5,
     "sweep, json+csv, --jobs 1": 2.5,
@@ -221,12 +224,18 @@ def main() -> None:
     print("\nwhere the time goes (median seconds, as the command reports with --timings)")
     if against is not None:
         rows = [x for r in rows for x in (r, {**r["against"], "name": "  (against)"})]
-    keys = list(dict.fromkeys(k for r in rows for k in r["split"]))
+    keys = list(dict.fromkeys(k for r in rows for k in r["split"] if not k.startswith(REPORT)))
     if keys:
         print(f"{'case':34s} " + " ".join(f"{k:>12s}" for k in keys))
         for r in rows:
             if r["split"]:
                 print(f"{r['name']:34s} " + " ".join(f"{r['split'].get(k, 0):12.3f}" for k in keys))
+    for r in rows:  # the report's phases, within "outputs" (figures drawn alongside the text)
+        phases = {k[len(REPORT) :]: v for k, v in r["split"].items() if k.startswith(REPORT)}
+        if phases:
+            print(f"\nreport phases of {r['name'].strip()} (median seconds, within outputs)")
+            for k, v in phases.items():
+                print(f"  {k:40s} {v:7.3f}")
 
 
 if __name__ == "__main__":
