@@ -27,3 +27,10 @@ def test_mf_sweep_runs():
 def test_report_render_runs():
     out = run("benchmarks/report_render.py", "--quick")
     assert "render median of 1" in out and "pages:" in out
+
+
+def test_whole_process_runs():
+    out = run("benchmarks/whole_process.py", "--quick")
+    for row in ("sweep, json+csv, default jobs", "box-girder-20m, all outputs", "bad input"):
+        assert row in out
+    assert "report phases of box-girder-20m" in out and "pdf layout" in out
