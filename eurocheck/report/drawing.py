@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -66,6 +67,12 @@ def worker_count(n_jobs: int) -> int:
     return max(1, min(n_jobs, cpus, MAX_PROCESSES))
 
 
+def _leave_interrupt_to_parent() -> None:
+    """A drawing worker ignores Ctrl-C (SIGINT reaches the whole process group): the command
+    stops its workers itself and says so once, without a traceback from each worker."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 class Drawing:
     """The figures of ``jobs`` being drawn: started at once, each collected by :meth:`svg`.
 
@@ -94,7 +101,9 @@ class Drawing:
         for stream in (sys.stdout, sys.stderr):  # a forked child must not repeat their buffers
             if stream is not None:
                 stream.flush()
-        self.pool = ProcessPoolExecutor(max_workers=n, mp_context=get_context("fork"))
+        self.pool = ProcessPoolExecutor(
+            max_workers=n, mp_context=get_context("fork"), initializer=_leave_interrupt_to_parent
+        )
         self.futures = [self.pool.submit(draw_job, job) for job in self.jobs]
 
     def _collect(self, i: int, drawn: tuple[str | None, float]) -> None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import logging
+import signal
 import sys
 from pathlib import Path
 
@@ -50,6 +51,20 @@ def test_an_error_in_a_figure_reaches_the_caller(processes: int) -> None:
     bad = FigureJob("mode_shapes", F.mode_shapes, (None, None, None, None, "bad"))
     with pytest.raises(TypeError):
         draw_figures([bad, bad], processes=processes)
+
+
+def sigint_handler_name(_prefix: str) -> str:
+    """A stand-in figure: the name of the SIGINT handler of the process that draws it."""
+    return str(signal.getsignal(signal.SIGINT))
+
+
+@FORK
+def test_a_drawing_worker_leaves_ctrl_c_to_the_command() -> None:
+    """Ctrl-C reaches the whole process group: the workers ignore it, so the command stops
+    them and says "interrupted" once, without a traceback from every worker."""
+    jobs = [FigureJob("probe", sigint_handler_name, ("p",))] * 2
+    assert draw_figures(jobs, processes=2) == [str(signal.SIG_IGN)] * 2
+    assert signal.getsignal(signal.SIGINT) is not signal.SIG_IGN  # the command keeps its own
 
 
 def test_one_cpu_or_one_figure_draws_here(monkeypatch: pytest.MonkeyPatch) -> None:
