@@ -87,6 +87,21 @@ def test_run_writes_the_contract_outputs(quick_run):
     assert proc.returncode == expected_status
 
 
+def test_default_jobs_and_jobs_1_give_the_same_findings(quick_run, quick_case: Path):
+    """``--jobs`` defaults to every core; one thread must give the same findings (value,
+    governing train, speed and location of each) and the same envelopes.csv bytes."""
+    proc, out = quick_run
+    assert proc.returncode in (0, 1), proc.stderr
+    one = quick_case.parent / "one-job"
+    proc1 = run(str(quick_case), "--out", str(one), "--format", "json,csv", "-q", "--jobs", "1")
+    assert proc1.returncode == proc.returncode, proc1.stderr
+    default = json.loads((out / "results.json").read_text())
+    single = json.loads((one / "results.json").read_text())
+    assert default["checks"] == single["checks"] and default["verdict"] == single["verdict"]
+    assert len(default["checks"]) > 5
+    assert (out / "envelopes.csv").read_bytes() == (one / "envelopes.csv").read_bytes()
+
+
 def test_exit_status_1_when_a_check_fails(tmp_path: Path, quick_case: Path):
     """A very flexible, light deck: deck acceleration far above any limit -> a failed check, exit 1."""
     text = quick_case.read_text().replace("mass: 10 t/m", "mass: 3 t/m").replace("1.6211e10", "3e9")
