@@ -308,7 +308,8 @@ def _finish(status: int) -> NoReturn:
     From the installed command (:func:`entry`), every output is written and closed by now (or
     none was), so the process ends at once (``os._exit`` after flushing the terminal streams):
     the interpreter's teardown of numpy, pandas, pint, scipy and numba objects takes 0.3–0.5 s
-    and does nothing a user needs. In-process callers (tests, notebooks) get the usual ``SystemExit``."""
+    and does nothing a user needs. In-process callers (tests, notebooks) get the usual
+    ``SystemExit``."""
     if _EXIT_WITHOUT_TEARDOWN:
         sys.stdout.flush()
         sys.stderr.flush()

@@ -78,14 +78,7 @@ from eurocheck.trains.train import Train
 if TYPE_CHECKING:  # imported where the envelope tables are joined, after the solve
     import pandas as pd
 
-__all__ = [
-    "OUTPUT_FILES",
-    "Run",
-    "RunError",
-    "check_out_dir",
-    "run_case",
-    "write_outputs",
-]
+__all__ = ["OUTPUT_FILES", "Run", "RunError", "check_out_dir", "run_case", "write_outputs"]
 
 #: Speed step of the refinement around resonant speeds [m/s]; the issue asks for ≤ 1 km/h.
 REFINE_STEP_MS = 1.0 / 3.6

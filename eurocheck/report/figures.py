@@ -947,7 +947,7 @@ REALISATION_PANELS = (
 )
 
 
-def realisation_panels(rows: pd.DataFrame, *args: Any, **kwargs: Any) -> list[Any]:
+def realisation_panels(rows: pd.DataFrame, *_: Any) -> list[Any]:
     """The panels :func:`realisation_scatter` draws for these ``rows`` (none: no figure)."""
     return [p for p in REALISATION_PANELS if p[0] in rows and rows[p[0]].notna().any()]
 

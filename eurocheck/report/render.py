@@ -1131,9 +1131,14 @@ def _source_date_epoch(iso: str) -> Iterator[None]:
 _FIG_SVG_RE = re.compile(r'<svg aria-label="([^"]*)"[^>]*\bclass="fig".*?</svg>', re.S)
 
 
+def _figure_image(label: str, src: str) -> str:
+    """The ``<img>`` WeasyPrint lays a figure out from (``label``: its escaped aria-label)."""
+    return f'<img class="fig" alt="{label}" src="{src}">'
+
+
 def _figure_as_image(m: re.Match[str]) -> str:
     data = base64.b64encode(m.group(0).encode("utf-8")).decode("ascii")
-    return f'<img class="fig" alt="{m.group(1)}" src="data:image/svg+xml;base64,{data}">'
+    return _figure_image(m.group(1), f"data:image/svg+xml;base64,{data}")
 
 
 def svg_as_images(html: str) -> str:
@@ -1145,22 +1150,13 @@ def svg_as_images(html: str) -> str:
     return _FIG_SVG_RE.sub(_figure_as_image, html)
 
 
-def _weasyprint() -> Any:
-    """The weasyprint module, or :class:`ReportError` saying how to get it."""
-    try:
-        import weasyprint
-    except (ImportError, OSError) as exc:  # OSError: Pango/fonts missing on a headless host
-        raise ReportError(_no_weasyprint("report.pdf", exc)) from exc
-    return weasyprint
-
-
 def layout_pdf(html: str, url_fetcher: Any = None) -> Any:
     """Lay the report HTML out in pages (a WeasyPrint document, not written yet).
 
     ``url_fetcher``: WeasyPrint's, unless given (:func:`figure_fetcher` serves the figures of
     an HTML whose images are references to figures still being drawn).
     """
-    weasyprint = _weasyprint()
+    weasyprint = require_pdf_writer()
     kw = {} if url_fetcher is None else {"url_fetcher": url_fetcher}
     with timing.weasyprint_steps():
         doc = weasyprint.HTML(
@@ -1212,8 +1208,8 @@ def _layout_while_drawing(ctx: dict[str, Any], figs: _Figures, drawing: Any) -> 
     if fetcher is None:
         figs.fill(drawing)
         return layout_pdf(html_from_context(ctx))
-    for i, entry in enumerate(figs.entries):  # the <img> that svg_as_images would write
-        entry["svg"] = f'<img class="fig" alt="{entry["label"]}" src="{FIGURE_URL}{i}">'
+    for i, entry in enumerate(figs.entries):  # as svg_as_images writes them, by URL
+        entry["svg"] = _figure_image(entry["label"], f"{FIGURE_URL}{i}")
     return layout_pdf(html_from_context(ctx), fetcher)
 
 
@@ -1334,12 +1330,14 @@ def write_report(
     return write_html_pdf(html, Path(out_dir), wanted, iso_date, doc=doc)
 
 
-def require_pdf_writer(name: str = "report.pdf") -> None:
-    """Raise :class:`ReportError` when WeasyPrint (or its system libraries) cannot be imported."""
+def require_pdf_writer(name: str = "report.pdf") -> Any:
+    """The weasyprint module, or :class:`ReportError` when WeasyPrint (or its system libraries)
+    cannot be imported."""
     try:
-        import weasyprint  # noqa: F401
-    except (ImportError, OSError) as exc:
+        import weasyprint
+    except (ImportError, OSError) as exc:  # OSError: Pango/fonts missing on a headless host
         raise ReportError(_no_weasyprint(name, exc)) from exc
+    return weasyprint
 
 
 def write_html_pdf(
