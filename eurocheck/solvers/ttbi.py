@@ -102,6 +102,7 @@ __all__ = [
     "GAMMA",
     "HertzContact",
     "TTBIResult",
+    "default_track_after_m",
     "solve_ttbi",
     "solve_ttbi_batch",
     "solve_ttbi_on_embankment",
@@ -114,6 +115,14 @@ DEFAULT_APPROACH_M = 30.0
 #: Track modelled behind the last wheelset at the start and ahead of the first at the end, in
 #: sleeper spacings (TTB-2D ``Track.Rail.Options.num_add_sleepers = 10``).
 EXTRA_TRACK_SLEEPERS = 10
+
+
+def default_track_after_m(
+    track: BallastedTrack | SlabTrack, bridge_length_m: float, x_end_m: float
+) -> float:
+    """Track modelled after the bridge end by default [m]: to the first wheelset's last
+    position ``x_end_m`` and ``EXTRA_TRACK_SLEEPERS`` sleeper spacings beyond it."""
+    return max(0.0, x_end_m - bridge_length_m + EXTRA_TRACK_SLEEPERS * track.sleeper_spacing_m)
 
 
 def _track_bridge_system(
@@ -137,7 +146,7 @@ def _track_bridge_system(
     L = length_m
     extra = EXTRA_TRACK_SLEEPERS * track.sleeper_spacing_m
     before = max(0.0, -x0 + train_len + extra) if track_before_m is None else track_before_m
-    after = max(0.0, x1 - L + extra) if track_after_m is None else track_after_m
+    after = default_track_after_m(track, L, x1) if track_after_m is None else track_after_m
     build = build_slab_system if isinstance(track, SlabTrack) else build_ballasted_system
     if bridge is None:  # the track after x = 0 is the bridge length and the track after it
         S = build(None, damping_ratio, track, before, L + after, freqs)
@@ -207,6 +216,28 @@ def _check_options(v: float, dt_s: float, method: str, contact: str) -> None:
         raise ValueError(f"contact must be 'rigid' or 'hertz', got {contact!r}")
 
 
+def _lanes(speed_ms, x_end_m, n: int, x_end_default: float, x0: float, dt_s: float,
+           method: str, contact: str) -> list[tuple[float, float]]:  # fmt: skip
+    """(speed, end) of each of the ``n`` passages of a batch: ``speed_ms`` and ``x_end_m`` are
+    one value for all or a sequence of one per passage (``x_end_m=None``: ``x_end_default``)."""
+
+    def each(x, name: str) -> list:
+        if isinstance(x, Sequence | np.ndarray):
+            if len(x) != n:
+                raise ValueError(f"{name} needs one value per profile ({n}), got {len(x)}")
+            return list(x)
+        return [x] * n
+
+    out = []
+    for v, x1 in zip(each(speed_ms, "speed_ms"), each(x_end_m, "x_end_m"), strict=True):
+        _check_options(float(v), dt_s, method, contact)
+        x1 = x_end_default if x1 is None else float(x1)
+        if not x1 > x0:
+            raise ValueError("x_end_m must be beyond x_start_m")
+        out.append((float(v), x1))
+    return out
+
+
 def _run(ps: list[Passage], contact: str, hertz: HertzContact | None, max_iter: int
          ) -> list[TTBIResult]:  # fmt: skip
     if contact == "hertz":
@@ -233,14 +264,14 @@ def solve_ttbi(
 def solve_ttbi_batch(
     bridge: BeamModel,
     train: VehicleTrain,
-    speed_ms: float,
+    speed_ms: float | Sequence[float],
     *,
     profiles: Sequence[Profile | None],
     bridge_damping_ratio: float,
     dt_s: float = 1e-3,
     track: BallastedTrack | SlabTrack | None = None,
     x_start_m: float | None = None,
-    x_end_m: float | None = None,
+    x_end_m: float | Sequence[float] | None = None,
     track_before_m: float | None = None,
     track_after_m: float | None = None,
     points_m: Sequence[float] | None = None,
@@ -255,10 +286,11 @@ def solve_ttbi_batch(
 ) -> list[TTBIResult]:
     """Passages of a train over the bridge with vehicle–track–bridge interaction, one per rail
     profile of ``profiles`` (rigid wheel–rail contact: thesis §2.1.1 eqs. (2.2)–(2.6); Hertz
-    contact §2.1.2), Newmark average acceleration. The passages share the system, its
-    factorisation and the time grid; with Hertz contact and the numba kernels they are marched
-    together (:func:`~eurocheck.solvers.ttbi_hertz.hertz_passages`), each equal to its single
-    passage to rounding.
+    contact §2.1.2), Newmark average acceleration; each at its own speed and end if
+    ``speed_ms`` and ``x_end_m`` are sequences (one per profile). The passages share the
+    system, its factorisation and the time step; with Hertz contact and the numba kernels they
+    are marched together (:func:`~eurocheck.solvers.ttbi_hertz.hertz_passages`), each equal to
+    its single passage on the same system to the last bit.
 
     Parameters
     ----------
@@ -267,7 +299,7 @@ def solve_ttbi_batch(
     train
         The vehicles and their positions (:class:`eurocheck.trains.vehicles.VehicleTrain`).
     speed_ms
-        Constant train speed [m/s] (> 0).
+        Constant train speed [m/s] (> 0): one for all passages, or one per profile.
     bridge_damping_ratio
         Rayleigh damping ratio of the bridge at its first two bending modes [-].
     dt_s
@@ -280,12 +312,13 @@ def solve_ttbi_batch(
         Position of the first wheelset at t = 0 from the bridge start [m]. Default 0 without a
         track (the train enters at t = 0) and ``-DEFAULT_APPROACH_M`` with one.
     x_end_m
-        Position of the first wheelset at the last step [m]; default: the last wheelset at
-        the end of the bridge.
+        Position of the first wheelset at the last step [m] (one for all passages, or one per
+        profile); default: the last wheelset at the end of the bridge.
     track_before_m, track_after_m
         Track modelled before the bridge start and after its end [m]. Default: the whole
-        train on the track at the start and at the end, plus ``EXTRA_TRACK_SLEEPERS`` sleeper
-        spacings.
+        train on the track at the start and at the (latest) end, plus
+        ``EXTRA_TRACK_SLEEPERS`` sleeper spacings. Passages that are to equal their single
+        runs on another batch's system give it explicitly.
     profiles
         Vertical rail irregularities (``eurocheck.track.profiles``), ``None`` = smooth: one
         passage each.
@@ -328,17 +361,14 @@ def solve_ttbi_batch(
         leaving the modelled rail.
     """
     t_wall0 = time.perf_counter()
-    v = float(speed_ms)
-    _check_options(v, dt_s, method, contact)
     L = bridge.length_m
     train_len = train.length_m
     x0 = (0.0 if track is None else -DEFAULT_APPROACH_M) if x_start_m is None else x_start_m
-    x1 = L + train_len if x_end_m is None else x_end_m
-    if not x1 > x0:
-        raise ValueError("x_end_m must be beyond x_start_m")
+    lanes = _lanes(speed_ms, x_end_m, len(profiles), L + train_len, x0, dt_s, method, contact)
     freqs = reference_frequencies_hz or bridge_reference_frequencies(bridge)
-    S = _track_bridge_system(bridge, L, track, bridge_damping_ratio, freqs, x0, x1, train_len,
-                             track_before_m, track_after_m)  # fmt: skip
+    S = _track_bridge_system(bridge, L, track, bridge_damping_ratio, freqs, x0,
+                             max(x1 for _, x1 in lanes), train_len, track_before_m,
+                             track_after_m)  # fmt: skip
     S = _bridge_damping(S, bridge_damping, bridge_damping_ratio, bridge_modes)
     pts = (
         0.5 * (bridge.span_bounds_m[:-1] + bridge.span_bounds_m[1:])
@@ -347,7 +377,7 @@ def solve_ttbi_batch(
     )
     tm = train.matrices(gravity_m_s2)
     ps = [_passage(S, tm, v, dt_s, x0, x1, pts, prof, gravity_m_s2, method, freqs, t_wall0)
-          for prof in profiles]  # fmt: skip
+          for (v, x1), prof in zip(lanes, profiles, strict=True)]  # fmt: skip
     return _run(ps, contact, hertz, max_contact_iterations)
 
 
@@ -365,7 +395,7 @@ def solve_ttbi_on_embankment(
 
 def solve_ttbi_on_embankment_batch(
     train: VehicleTrain,
-    speed_ms: float,
+    speed_ms: float | Sequence[float],
     *,
     profiles: Sequence[Profile | None],
     track: BallastedTrack | SlabTrack,
@@ -373,7 +403,7 @@ def solve_ttbi_on_embankment_batch(
     reference_frequencies_hz: tuple[float, float],
     dt_s: float = 1e-3,
     x_start_m: float | None = None,
-    x_end_m: float | None = None,
+    x_end_m: float | Sequence[float] | None = None,
     track_before_m: float | None = None,
     track_after_m: float | None = None,
     method: str = "woodbury",
@@ -400,20 +430,17 @@ def solve_ttbi_on_embankment_batch(
         forces and body accelerations as with the bridge.
     """
     t_wall0 = time.perf_counter()
-    v = float(speed_ms)
-    _check_options(v, dt_s, method, contact)
     L = float(bridge_length_m)
     train_len = train.length_m
     x0 = -DEFAULT_APPROACH_M if x_start_m is None else x_start_m
-    x1 = L + train_len if x_end_m is None else x_end_m
-    if not x1 > x0:
-        raise ValueError("x_end_m must be beyond x_start_m")
+    lanes = _lanes(speed_ms, x_end_m, len(profiles), L + train_len, x0, dt_s, method, contact)
     freqs = (float(reference_frequencies_hz[0]), float(reference_frequencies_hz[1]))
-    S = _track_bridge_system(None, L, track, 0.0, freqs, x0, x1, train_len, track_before_m,
+    S = _track_bridge_system(None, L, track, 0.0, freqs, x0, max(x1 for _, x1 in lanes),
+                             train_len, track_before_m,
                              track_after_m)  # fmt: skip
     tm = train.matrices(gravity_m_s2)
     ps = [_passage(S, tm, v, dt_s, x0, x1, np.zeros(0), prof, gravity_m_s2, method, freqs,
-                   t_wall0) for prof in profiles]  # fmt: skip
+                   t_wall0) for (v, x1), prof in zip(lanes, profiles, strict=True)]  # fmt: skip
     return _run(ps, contact, hertz, max_contact_iterations)
 
 

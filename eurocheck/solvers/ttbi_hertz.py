@@ -29,7 +29,7 @@ from eurocheck.solvers.ttbi_system import (
 )
 from eurocheck.trains.vehicles import TrainMatrices
 
-__all__ = ["HertzContact", "hertz_passage", "hertz_passages", "same_grid"]
+__all__ = ["HertzContact", "hertz_passage", "hertz_passages", "shared_system"]
 
 
 @dataclass(frozen=True)
@@ -164,10 +164,10 @@ def _hertz_vehicle(p: Passage, hertz: HertzContact) -> _HertzVehicle:
 
 def _hertz_statics(ps: list[Passage], hv: _HertzVehicle):
     """Static equilibrium at the start of every passage of ``ps`` (the same system, train and
-    start, each with its rail profile), every wheelset in contact, and the initial velocity and
+    start, each with its speed and rail profile), every wheelset in contact, and the initial velocity and
     acceleration; the stiffness is factorised once. Returns [(u, vel, acc, δ)] per passage."""
     p0 = ps[0]
-    S, tm, v = p0.S, p0.tm, p0.speed_ms
+    S, tm = p0.S, p0.tm
     nV, nw = hv.n, tm.n_wheels
     n = nV + S.n_dofs
     _, dofs, N0, _, _, _, _, _ = p0.wheels.at(0)
@@ -192,7 +192,7 @@ def _hertz_statics(ps: list[Passage], hv: _HertzVehicle):
         # start at rest).
         vel = np.zeros(n)
         acc = np.zeros(n)
-        vel[hv.wdof[heavy]] = v * r1[heavy]
+        vel[hv.wdof[heavy]] = p.speed_ms * r1[heavy]
         acc[:nV][ok] = -(hv.CV @ vel[:nV])[ok] / mdiag[ok]
         delta0 = hv.compression(u, dofs, N0, r)
         if not (delta0 > 0).all():
@@ -336,21 +336,47 @@ def hertz_passage(p: Passage, hertz: HertzContact, max_iter: int) -> TTBIResult:
     return hertz_passages([p], hertz, max_iter)[0]
 
 
+def _clamped(k0: int, k1: int, n_t: int) -> tuple[int, int, np.ndarray]:
+    """Steps k0..k1-1 of a passage of ``n_t`` steps, its last step repeated beyond them (the
+    kernel does not march a lane past its end): (first, end, row of each step)."""
+    ks = np.minimum(np.arange(k0, k1), n_t - 1)
+    lo = int(ks[0])
+    return lo, int(ks[-1]) + 1, ks - lo
+
+
 def _hertz_march_batch(ps: list[Passage], hv: _HertzVehicle, f: TrackFactor, hist_arrays,
                        states, max_iter: int, stats_of: list[_ContactStats]) -> None:  # fmt: skip
-    """The time march of the passages ``ps`` (one system, train and time grid; one rail
-    profile each; a single passage is a batch of one) together in the numba kernel
-    (:func:`~eurocheck.solvers.ttbi_kernels.hertz_march_batch`): the substitutions and sparse
-    products run on all of them at once. ``hist_arrays``: the lanes' histories
-    (:meth:`Histories.lanes`), written in place."""
+    """The time march of the passages ``ps`` (one system, train and time step; a speed and a
+    rail profile each, ordered by falling number of steps; a single passage is a batch of one)
+    together in the numba kernel (:func:`~eurocheck.solvers.ttbi_kernels.hertz_march_batch`):
+    the substitutions and sparse products run on all of them at once, the passages of one speed
+    share their wheel data. ``hist_arrays``: the lanes' histories (:meth:`Histories.lanes`),
+    written in place."""
     p0 = ps[0]
-    nV, nw, n_t, R = hv.n, hv.kc.size, p0.t_s.size, len(ps)
+    nV, nw, R = hv.n, hv.kc.size, len(ps)
+    reps: list[Passage] = []  # one passage per speed: the group's wheel path
+    grp = np.empty(R, dtype=np.int64)
+    for c, p in enumerate(ps):
+        hit = [i for i, q in enumerate(reps) if np.array_equal(q.x_front_m, p.x_front_m)]
+        if not hit:
+            reps.append(p)
+        grp[c] = hit[0] if hit else len(reps) - 1
+    g_end = np.array([q.t_s.size for q in reps], dtype=np.int64)
     stats = np.zeros(3, dtype=np.int64)
 
     def block(k0: int, k1: int):
-        on_b, dofs_b, N0_b, _, _, _, _, _ = p0.wheels.block(k0, k1)
-        r_b = np.stack([p.wheels.irregularity_block(k0, k1) for p in ps], axis=1)
-        return on_b, dofs_b, N0_b, np.ascontiguousarray(r_b)
+        wheel = []
+        for q in reps:
+            lo, hi, ix = _clamped(k0, k1, q.t_s.size)
+            wheel.append([a[ix] for a in q.wheels.block(lo, hi)[:3]])
+        on_b, dofs_b, N0_b = (
+            np.ascontiguousarray(np.stack(a, axis=1)) for a in zip(*wheel, strict=True)
+        )
+        r = []
+        for p in ps:
+            lo, hi, ix = _clamped(k0, k1, p.t_s.size)
+            r.append(p.wheels.irregularity_block(lo, hi)[ix])
+        return on_b, dofs_b, N0_b, np.ascontiguousarray(np.stack(r, axis=1))
 
     lanes = [np.stack([st[i] for st in states], axis=1) for i in range(3)]
     (u, vel, acc), (Mc, Cc, Pc) = reordered(f.solver, nV, lanes, (f.MS, f.CS, p0.deck_rows))
@@ -358,52 +384,58 @@ def _hertz_march_batch(ps: list[Passage], hv: _HertzVehicle, f: TrackFactor, his
     active = np.array([st[3] > 0 for st in states])
     body_dofs = np.concatenate(p0.tm.body_bounce_dofs).astype(np.int64)
     loss = np.zeros((R, nw), dtype=np.int64)
-    iterations = np.zeros((R, n_t), dtype=np.int64)
+    iterations = np.zeros((R, int(g_end.max())), dtype=np.int64)
     unsettled = np.zeros(R, dtype=np.int64)
-    head = (u, vel, acc, active, *p0.nm.scalars,
+    head = (grp, g_end, u, vel, acc, active, *p0.nm.scalars,
             *csr(hv.MV), *csr(hv.CV), hv.fV0, hv.wdof.astype(np.int64), hv.kc, *csr(hv.AVinv),
             np.ascontiguousarray(hv.AVinv_w), np.ascontiguousarray(hv.Gvv), *Mc, *Cc)  # fmt: skip
     tail = (*Pc, body_dofs, int(max_iter), *hist_arrays, loss, iterations, unsettled)
-    f.march(tk.hertz_march_batch, p0, nw, head, tail, stats, block)
-    for c, cs in enumerate(stats_of):
+    f.march(tk.hertz_march_batch, p0, nw, head, tail, stats, block, n_groups=len(reps))
+    for c, (p, cs) in enumerate(zip(ps, stats_of, strict=True)):
         cs.loss_steps[:] = loss[c]
-        cs.iterations[1:] = iterations[c, 1:]
+        cs.iterations[1:] = iterations[c, 1 : p.t_s.size]
         cs.unsettled = int(unsettled[c])
 
 
-def same_grid(ps: list[Passage]) -> bool:
-    """Whether the passages share the system, the train and the time grid (they may differ in
-    the rail profile only): the condition to march them together."""
+def shared_system(ps: list[Passage]) -> bool:
+    """Whether the passages share the system, the train, the start, the time step and the deck
+    points (they may differ in speed, end and rail profile): the condition to march them
+    together."""
     p0 = ps[0]
     return all(
         p.S is p0.S and p.tm is p0.tm and p.dt_s == p0.dt_s and p.method == p0.method
-        and p.t_s.size == p0.t_s.size and np.array_equal(p.x_front_m, p0.x_front_m)
+        and p.x_start_m == p0.x_start_m
         and p.points_m.size == p0.points_m.size and np.array_equal(p.points_m, p0.points_m)
         for p in ps[1:]
     )  # fmt: skip
 
 
 def hertz_passages(ps: list[Passage], hertz: HertzContact, max_iter: int) -> list[TTBIResult]:
-    """:func:`hertz_passage` of several passages that differ only in the rail profile
-    (:func:`same_grid`): one factorisation, one static stiffness, and with the numba kernels
-    one march of all of them (each lane equal to its passage marched alone)."""
+    """:func:`hertz_passage` of several passages that share the system, the train, the start and
+    the time step and differ in speed, end and rail profile (:func:`shared_system`): one
+    factorisation, one static stiffness, and with the numba kernels one march of all of them
+    (each lane equal to its passage marched alone). The results are in the order of ``ps``."""
     if not ps:
         return []
-    if not same_grid(ps):
-        raise ValueError("the passages of a batch must share the system, train and time grid")
+    if not shared_system(ps):
+        raise ValueError(
+            "the passages of a batch must share the system, train, start and time step"
+        )
+    order = sorted(range(len(ps)), key=lambda i: -ps[i].t_s.size)  # longest first (the kernel's)
+    ps = [ps[i] for i in order]
     p = ps[0]
     hv = _hertz_vehicle(p, hertz)
-    nV, nw, n_t = hv.n, p.tm.n_wheels, p.t_s.size
+    nV, nw = hv.n, p.tm.n_wheels
     t_f0 = time.perf_counter()
     starts = _hertz_statics(ps, hv)
     f = TrackFactor.of(p.S, p.nm)
     t_fact = time.perf_counter() - t_f0
     _hertz_factor(p, hv, f.AS)
-    hists, hist_arrays = Histories.lanes(p.tm, len(ps), n_t, p.deck_rows.shape[0])
+    hists, hist_arrays = Histories.lanes(p.tm, [q.t_s.size for q in ps], p.deck_rows.shape[0])
     stats_of = []
     for q, (u, _vel, acc, delta0), h in zip(ps, starts, hists, strict=True):
         h.record(0, q, nV, u, acc, hv.kc * delta0)
-        stats_of.append(_ContactStats(np.zeros(nw, dtype=int), np.zeros(n_t, dtype=int)))
+        stats_of.append(_ContactStats(np.zeros(nw, dtype=int), np.zeros(q.t_s.size, dtype=int)))
     t_loop0 = time.perf_counter()
     if use_kernels(p.method, f.solver):
         _hertz_march_batch(ps, hv, f, hist_arrays, starts, max_iter, stats_of)
@@ -429,4 +461,7 @@ def hertz_passages(ps: list[Passage], hertz: HertzContact, max_iter: int) -> lis
         }
         info = passage_info(q, contact, f, t_fact, t_loop, nV, extra)
         out.append(passage_result(q, h, info, contact_loss_s=cs.loss_steps * q.dt_s))
-    return out
+    back = [None] * len(out)
+    for i, r in zip(order, out, strict=True):
+        back[i] = r
+    return back

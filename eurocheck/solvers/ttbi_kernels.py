@@ -136,16 +136,16 @@ def _lu_solve(A, b):
 
 
 @_njit
-def _band_solve_multi(ep, ef, ev, rd, X, j0):
-    """``_band_solve`` for the r columns of X (n × r) in place; rows before j0 of X are zero.
+def _band_solve_multi(ep, ef, ev, rd, X, j0, r):
+    """``_band_solve`` for the first r columns of X (n × R, R >= r) in place; rows before j0 of
+    X are zero.
     Every column in ``_band_solve``'s order of operations, so each is the single solve's to the
     last bit. From 8 columns on, all columns go through each factor entry together (the lanes'
     inner loop amortises the envelope's index work); below that, four (then two, then one) at a
     time with their running sums in registers (measured on the 12 300-DOF slab system: per column 0.37 ms at
     4 columns against 0.64 ms for the all-columns loop, 0.28 against 0.43 ms at 16)."""
-    r = X.shape[1]
     if r >= 8:
-        _band_solve_lanes(ep, ef, ev, rd, X, j0)
+        _band_solve_lanes(ep, ef, ev, rd, X, j0, r)
         return
     c0 = 0
     while c0 + 4 <= r:
@@ -159,10 +159,9 @@ def _band_solve_multi(ep, ef, ev, rd, X, j0):
 
 
 @_njit
-def _band_solve_lanes(ep, ef, ev, rd, X, j0):
-    """All columns of ``_band_solve_multi`` through each factor entry together."""
+def _band_solve_lanes(ep, ef, ev, rd, X, j0, r):
+    """The r columns of ``_band_solve_multi`` through each factor entry together."""
     n = rd.size
-    r = X.shape[1]
     for j in range(j0, n):
         i0 = ef[j] if ef[j] > j0 else j0
         p = ep[j] + i0 - ef[j]
@@ -330,7 +329,7 @@ def _fill_columns(dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, node
             j = todo[q0 + c]
             X[j, c] = 1.0
             j0 = min(j0, j)
-        _band_solve_multi(ep, ef, ev, rd, X, j0)
+        _band_solve_multi(ep, ef, ev, rd, X, j0, r)
         for c in range(r):
             nfree -= 1
             sl = free[nfree]
@@ -341,8 +340,8 @@ def _fill_columns(dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, node
 
 
 @_njit
-def _drop_columns(dofs, on, slot, free, nfree, node_of, rail):
-    """Free the columns of rail DOFs two nodes or more behind the rearmost wheel in contact."""
+def _rear_node(dofs, on, node_of):
+    """The rail node of the rearmost wheel in contact (-1: none)."""
     node_min = -1
     for i in range(dofs.shape[0]):
         if on[i]:
@@ -350,7 +349,18 @@ def _drop_columns(dofs, on, slot, free, nfree, node_of, rail):
                 nd = node_of[dofs[i, c]]
                 if nd >= 0 and (node_min < 0 or nd < node_min):
                     node_min = nd
-    node_min -= 2
+    return node_min
+
+
+@_njit
+def _drop_columns(dofs, on, slot, free, nfree, node_of, rail):
+    """Free the columns of rail DOFs two nodes or more behind the rearmost wheel in contact."""
+    return _drop_before(_rear_node(dofs, on, node_of) - 2, slot, free, nfree, node_of, rail)
+
+
+@_njit
+def _drop_before(node_min, slot, free, nfree, node_of, rail):
+    """Free the columns of rail DOFs at nodes before ``node_min``."""
     if node_min <= 0:
         return nfree
     for q in range(rail.size):
@@ -622,10 +632,10 @@ def rigid_march(
 
 
 @_njit
-def _csr_matmul(indptr, indices, data, X, x0, out, o0):
-    """out[o0 + i, :] += (A X[x0:, :])_i for a block of columns X (lanes in the last axis),
-    each lane summed in ``_csr_matvec``'s order (so a lane's result is the single product's)."""
-    R = X.shape[1]
+def _csr_matmul(indptr, indices, data, X, x0, out, o0, R):
+    """out[o0 + i, :R] += (A X[x0:, :R])_i for the first R columns of X (lanes in the last
+    axis), each lane summed in ``_csr_matvec``'s order (so a lane's result is the single
+    product's)."""
     s = np.empty(R)
     for i in range(indptr.size - 1):
         for c in range(R):
@@ -701,7 +711,7 @@ def _hertz_contact_set(G, g, kc, active, idx, delta, max_iter, LUf, pivf, have_f
 @_njit
 def hertz_march_batch(
     k0, k1, kb, on_b, dofs_b, N0_b, r_b,
-    u, vel, acc, active,
+    grp, g_end, u, vel, acc, active,
     a0, a1, a2, a3, b2, b3,
     mvp, mvi, mvd, cvp, cvi, cvd, fV0, wdof, kc, aip, aii, aid, AVinv_w, Gvv,
     Mp, Mi, Md, Cp, Ci, Cd,
@@ -712,81 +722,102 @@ def hertz_march_batch(
     disp_h, acc_h, Q_h, body_h, loss_steps, iterations, unsettled, stats,
 ):  # fmt: skip
     """Hertz-contact steps k0..k1-1 (the numpy loop of ``_hertz_march_numpy``) for R >= 1
-    passages that share the system and the wheel positions (the same
-    train, speed and time grid) and differ in the rail profile: lane l of the state ``u``,
-    ``vel``, ``acc`` (n × R), of ``active`` / ``loss_steps`` / ``unsettled`` (R × ...), of the
-    profile ``r_b`` (steps × R × wheels) and of the histories (R × steps × ...). The substitutions
-    with the track–bridge factor and the sparse products run on all lanes at once; the contact
-    set is iterated per lane. Each lane's arithmetic does not depend on R (the substitutions
-    and products sum every lane in one order), so a lane equals its passage marched alone
-    (R = 1) to the last bit. ``stats``: [unused, columns computed, free slots]. Returns the
-    step reached."""
+    passages that share the system, the train and the time step, marched together.
+
+    The lanes come in groups that share the wheel positions (one speed): lane l belongs to
+    group ``grp[l]``, whose wheel data are ``on_b`` / ``dofs_b`` / ``N0_b`` (steps × groups ×
+    wheels ...) and whose steps end at ``g_end`` (a lane is marched while k < its group's end;
+    the lanes are ordered by falling end, so the lanes still running are the first ones). Lane
+    l has its own state ``u``, ``vel``, ``acc`` (n × R), ``active`` / ``loss_steps`` /
+    ``unsettled`` (R × ...), profile ``r_b`` (steps × R × wheels) and histories (R × steps ×
+    ...). The substitutions with the track–bridge factor and the sparse products run on all
+    running lanes at once; the column cache of ``A_S⁻¹`` is shared; the pair blocks ``Bp``, the
+    wheel compliance and the factor of the full contact set are per group; the contact set is
+    iterated per lane. Each lane's arithmetic does not depend on the others (the substitutions
+    and products sum every lane in one order, a cache column is the same whoever asks for it),
+    so a lane equals its passage marched alone to the last bit. ``stats``: [unused, columns
+    computed, free slots]. Returns the step reached."""
     nV = fV0.size
     nS = rd.size
     n = nV + nS
     nw = kc.size
     R = u.shape[1]
+    Gn = g_end.size
     A = np.empty((n, R))
     B = np.empty((n, R))
     b = np.empty((n, R))
     yS = np.empty((nS, R))
     fS = np.zeros((nS, R))
     yV = np.empty((nV, R))
-    G = np.empty((nw, nw))
+    G = np.empty((Gn, nw, nw))
     g = np.empty(nw)
     delta = np.empty(nw)
     idx = np.empty(nw, dtype=np.int64)
     Qs = np.zeros((R, nw))
-    LUf = np.empty((nw, nw))
-    pivf = np.empty(nw, dtype=np.int64)
-    have_full = np.zeros(1, dtype=np.bool_)
+    LUf = np.empty((Gn, nw, nw))
+    pivf = np.empty((Gn, nw), dtype=np.int64)
+    have_full = np.zeros(Gn, dtype=np.bool_)
     nfree = nfree_in
     for k in range(k0, k1):
         row = k - kb
-        on = on_b[row]
-        dofs = dofs_b[row]
-        N0 = N0_b[row]
-        got, nfree = _fill_columns(
-            dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, node_of, node_dofs
-        )
-        if got < 0:
-            stats[2] = nfree
-            return k
-        stats[1] += got
-        _update_pairs(dofs, on, prev_dofs, prev_on, slot, pos, store, Bp)
+        Rl = 0  # the lanes still running: the first Rl
+        for c in range(R):
+            if k < g_end[grp[c]]:
+                Rl = c + 1
+        for gi in range(Gn):
+            if k < g_end[gi]:
+                dofs = dofs_b[row, gi]
+                on = on_b[row, gi]
+                got, nfree = _fill_columns(
+                    dofs, on, slot, free, nfree, store, rail, ep, ef, ev, rd, node_of, node_dofs
+                )
+                if got < 0:
+                    stats[2] = nfree
+                    return k
+                stats[1] += got
+        for gi in range(Gn):
+            if k < g_end[gi]:
+                dofs = dofs_b[row, gi]
+                on = on_b[row, gi]
+                _update_pairs(dofs, on, prev_dofs[gi], prev_on[gi], slot, pos, store, Bp[gi])
+                _wheel_compliance(G[gi], Gvv, Bp[gi], N0_b[row, gi], on)
+                have_full[gi] = False  # G is this step's
         for i in range(n):
-            for c in range(R):
+            for c in range(Rl):
                 A[i, c] = a0 * u[i, c] + a2 * vel[i, c] + a3 * acc[i, c]
                 B[i, c] = a1 * u[i, c] + b2 * vel[i, c] + b3 * acc[i, c]
         for i in range(nV):
-            for c in range(R):
+            for c in range(Rl):
                 b[i, c] = fV0[i]
         for i in range(nV, n):
-            for c in range(R):
+            for c in range(Rl):
                 b[i, c] = 0.0
-        _csr_matmul(mvp, mvi, mvd, A, 0, b, 0)
-        _csr_matmul(cvp, cvi, cvd, B, 0, b, 0)
-        _csr_matmul(Mp, Mi, Md, A, nV, b, nV)
-        _csr_matmul(Cp, Ci, Cd, B, nV, b, nV)
+        _csr_matmul(mvp, mvi, mvd, A, 0, b, 0, Rl)
+        _csr_matmul(cvp, cvi, cvd, B, 0, b, 0, Rl)
+        _csr_matmul(Mp, Mi, Md, A, nV, b, nV, Rl)
+        _csr_matmul(Cp, Ci, Cd, B, nV, b, nV, Rl)
         for i in range(nV):
-            for c in range(R):
+            for c in range(Rl):
                 yV[i, c] = 0.0
-        _csr_matmul(aip, aii, aid, b, 0, yV, 0)
+        _csr_matmul(aip, aii, aid, b, 0, yV, 0, Rl)
         for i in range(nS):
-            for c in range(R):
+            for c in range(Rl):
                 yS[i, c] = b[nV + i, c]
-        _band_solve_multi(ep, ef, ev, rd, yS, 0)
-        _wheel_compliance(G, Gvv, Bp, N0, on)
+        _band_solve_multi(ep, ef, ev, rd, yS, 0, Rl)
         any_on = False
-        have_full[0] = False  # G is this step's
-        for c in range(R):
+        for c in range(Rl):
+            gi = grp[c]
+            on = on_b[row, gi]
+            dofs = dofs_b[row, gi]
+            N0 = N0_b[row, gi]
             for i in range(nw):
                 s = 0.0
                 for q in range(4):
                     s += N0[i, q] * yS[dofs[i, q], c]
                 g[i] = r_b[row, c, i] - (yV[wdof[i], c] - s)
+            full = have_full[gi : gi + 1]
             Qa, na, it, settled = _hertz_contact_set(
-                G, g, kc, active[c], idx, delta, max_iter, LUf, pivf, have_full
+                G[gi], g, kc, active[c], idx, delta, max_iter, LUf[gi], pivf[gi], full
             )
             if not settled:
                 unsettled[c] += 1
@@ -806,22 +837,22 @@ def hertz_march_batch(
                 if not active[c, i]:
                     loss_steps[c, i] += 1
         if any_on:
-            _band_solve_multi(ep, ef, ev, rd, fS, 0)
+            _band_solve_multi(ep, ef, ev, rd, fS, 0, Rl)
             for p in range(nS):
-                for c in range(R):
+                for c in range(Rl):
                     yS[p, c] += fS[p, c]
                     fS[p, c] = 0.0
         for p in range(nV):
-            for c in range(R):
+            for c in range(Rl):
                 u[p, c] = yV[p, c]
         for p in range(nS):
-            for c in range(R):
+            for c in range(Rl):
                 u[nV + p, c] = yS[p, c]
         for p in range(n):
-            for c in range(R):
+            for c in range(Rl):
                 vel[p, c] = a1 * u[p, c] - B[p, c]
                 acc[p, c] = a0 * u[p, c] - A[p, c]
-        for c in range(R):
+        for c in range(Rl):
             for p in range(dp.size - 1):
                 s = 0.0
                 t = 0.0
@@ -835,6 +866,12 @@ def hertz_march_batch(
             for i in range(nw):
                 Q_h[c, k, i] = Qs[c, i]
         if k % 16 == 0:
-            nfree = _drop_columns(dofs, on, slot, free, nfree, node_of, rail)
+            rear = -1  # the rearmost wheel in contact of all running groups
+            for gi in range(Gn):
+                if k < g_end[gi]:
+                    nd = _rear_node(dofs_b[row, gi], on_b[row, gi], node_of)
+                    if nd >= 0 and (rear < 0 or nd < rear):
+                        rear = nd
+            nfree = _drop_before(rear - 2, slot, free, nfree, node_of, rail)
     stats[2] = nfree
     return k1

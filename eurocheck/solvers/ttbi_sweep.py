@@ -1,8 +1,9 @@
 """The TTBI model over a speed sweep: one passage per (train, speed[, rail profile]), reduced to
 one envelope row each (:data:`~eurocheck.response.ENVELOPE_COLUMNS`), plus the time histories of
-the governing case of every train. The profiles of one (train, speed) are marched together
-(:func:`~eurocheck.solvers.ttbi.solve_ttbi_batch`, in :func:`batches` of at most
-:data:`MAX_BATCH`); results are those of single passages.
+the governing case of every train. The speeds and rail profiles of one train are marched
+together (:func:`~eurocheck.solvers.ttbi.solve_ttbi_batch`, in :func:`batches` of at most
+:data:`MAX_BATCH`) on one system (the track modelled as far as the fastest passage needs);
+results are those of single passages on that system.
 
 How each column is filled
 -------------------------
@@ -83,6 +84,7 @@ from eurocheck.solvers.ttbi import (
     EXTRA_TRACK_SLEEPERS,
     HertzContact,
     TTBIResult,
+    default_track_after_m,
     solve_ttbi_batch,
     solve_ttbi_on_embankment_batch,
 )
@@ -438,44 +440,58 @@ SMOOTH = "smooth"
 MAX_BATCH = 16
 
 
-def batches(n_profiles: int, n_pairs: int, jobs: int) -> list[range]:
-    """How the ``n_profiles`` rail profiles of each (train, speed) are split into batches
-    marched together: as large as possible (at most :data:`MAX_BATCH`), yet with at least
-    ``jobs`` batches in all when there are enough passages, so that every worker is busy."""
-    per_pair = max(1, math.ceil(jobs / max(n_pairs, 1))) if jobs > 1 else 1
-    size = max(1, min(MAX_BATCH, math.ceil(n_profiles / per_pair)))
-    return [range(i, min(i + size, n_profiles)) for i in range(0, n_profiles, size)]
+def batches(n_lanes: int, n_groups: int, jobs: int) -> list[range]:
+    """How the ``n_lanes`` passages of each group (a train's speeds and rail profiles) are
+    split into batches marched together: as large as possible (at most :data:`MAX_BATCH`), yet
+    with at least ``jobs`` batches in all when there are enough passages, so that every worker
+    is busy."""
+    per_group = max(1, math.ceil(jobs / max(n_groups, 1))) if jobs > 1 else 1
+    size = max(1, min(MAX_BATCH, math.ceil(n_lanes / per_group)))
+    return [range(i, min(i + size, n_lanes)) for i in range(0, n_lanes, size)]
 
 
-def _batched(fn: Callable, tasks: list, n_profiles: int, jobs: int, args_of: Callable):
+def _batched(fn: Callable, tasks: list, per_train: int, jobs: int, args_of: Callable):
     """``fn`` over the batches of ``tasks`` (``(train, vehicles, speed, realisation,
-    profile)``, ordered by train, speed, profile; a batch is consecutive profiles of one (train,
-    speed), :func:`batches`), ``args_of(vehicles, speed, profiles)`` giving ``fn``'s argument;
-    results flattened back into the order of ``tasks``."""
-    n_pairs = len(tasks) // n_profiles
-    batch_args = [
-        args_of(tasks[first][1], tasks[first][2], [tasks[first + i][4] for i in chunk])
-        for first in range(0, len(tasks), n_profiles)
-        for chunk in batches(n_profiles, n_pairs, jobs)
-    ]
+    profile)``, ordered by train, speed, profile, ``per_train`` of each train; a batch is
+    consecutive (speed, profile) of one train, :func:`batches`), ``args_of(vehicles, speeds,
+    profiles)`` giving ``fn``'s argument for the batch's passages; results flattened back into
+    the order of ``tasks``."""
+    n_trains = len(tasks) // per_train
+    batch_args = []
+    for first in range(0, len(tasks), per_train):
+        for chunk in batches(per_train, n_trains, jobs):
+            lanes = [tasks[first + i] for i in chunk]
+            batch_args.append(args_of(lanes[0][1], [t[2] for t in lanes], [t[4] for t in lanes]))
     for results in _passages(fn, batch_args, jobs):
         yield from results
 
 
+def _track_after_m(setup: TTBISetup, bridge_length_m: float, vehicles: VehicleTrain,
+                   speeds_ms, t_free: float) -> float | None:  # fmt: skip
+    """The track after the bridge for every passage of a train in a sweep: as far as the
+    fastest speed's passage needs (:func:`passage_end_m`), so that all the train's passages share
+    one system whichever batch they are marched in."""
+    if setup.track is None:
+        return None
+    x_end = passage_end_m(bridge_length_m, vehicles, float(np.max(speeds_ms)), t_free)
+    return default_track_after_m(setup.track, bridge_length_m, x_end)
+
+
 def _passage(args: tuple) -> list[TTBIResult]:
-    """The passages of one batch: a train at a speed on several rail profiles (module level
-    so that it pickles for the process pool)."""
-    beam, vehicles, v, zeta, points, setup, profiles, t_free = args
+    """The passages of one batch: a train at several (speed, rail profile) (module level so
+    that it pickles for the process pool)."""
+    beam, vehicles, speeds, zeta, points, setup, profiles, t_free, track_after = args
     return solve_ttbi_batch(
         beam,
         vehicles,
-        v,
+        speeds,
         profiles=profiles,
         bridge_damping_ratio=zeta,
         dt_s=setup.dt_s,
         track=setup.track,
         x_start_m=-setup.approach_m if setup.track is not None else None,
-        x_end_m=passage_end_m(beam.length_m, vehicles, v, t_free),
+        x_end_m=[passage_end_m(beam.length_m, vehicles, v, t_free) for v in speeds],
+        track_after_m=track_after,
         points_m=points,
         contact=setup.contact,
         bridge_damping=setup.bridge_damping,
@@ -548,17 +564,18 @@ def _section_columns(pts, m_max, m_min, v_abs, m_stat_max, m_stat_min) -> dict[s
 
 def _reference_passage(args: tuple) -> list[TTBIResult]:
     """The passages of one batch without the bridge (module level so that it pickles)."""
-    vehicles, v, setup, bridge_length_m, freqs, profiles, t_free = args
+    vehicles, speeds, setup, bridge_length_m, freqs, profiles, t_free, track_after = args
     return solve_ttbi_on_embankment_batch(
         vehicles,
-        v,
+        speeds,
         profiles=profiles,
         track=setup.track,
         bridge_length_m=bridge_length_m,
         reference_frequencies_hz=freqs,
         dt_s=setup.dt_s,
         x_start_m=-setup.approach_m,
-        x_end_m=passage_end_m(bridge_length_m, vehicles, v, t_free),
+        x_end_m=[passage_end_m(bridge_length_m, vehicles, v, t_free) for v in speeds],
+        track_after_m=track_after,
         contact=setup.contact,
     )
 
@@ -731,10 +748,11 @@ def solve_ttbi_sweep(
         else float(setup.free_vibration_s)
     )
 
-    def args_of(vt, v, ps):
-        return beam, vt, v, zeta, pts, setup, ps, t_free
+    def args_of(vt, vs, ps):
+        after = _track_after_m(setup, beam.length_m, vt, speeds, t_free)
+        return beam, vt, vs, zeta, pts, setup, ps, t_free, after
 
-    results_iter = _batched(_passage, tasks, len(profiles), jobs, args_of)
+    results_iter = _batched(_passage, tasks, speeds.size * len(profiles), jobs, args_of)
     rows: list[dict[str, Any]] = []
     # per row: down, up, |acc|, sagging, hogging, |shear| at every point
     per_point: list[tuple[np.ndarray, ...]] = []
@@ -946,10 +964,12 @@ def solve_ttbi_reference_sweep(
     )
     rows = []
 
-    def args_of(vt, v, ps):
-        return vt, v, setup, float(bridge_length_m), freqs, ps, t_free
+    def args_of(vt, vs, ps):
+        after = _track_after_m(setup, float(bridge_length_m), vt, speeds, t_free)
+        return vt, vs, setup, float(bridge_length_m), freqs, ps, t_free, after
 
-    results = _batched(_reference_passage, tasks, len(setup.profiles()), jobs, args_of)
+    results = _batched(_reference_passage, tasks, speeds.size * len(setup.profiles()), jobs,
+                       args_of)  # fmt: skip
     for n, ((train, vt, v, k, _), r) in enumerate(zip(tasks, results, strict=True)):
         vc = _vehicle_columns(r, vt, wheel_indices, setup)
         _refuse(passage_problem(r, vc.car_body_acc_ms2), train.name, v, k, model)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -238,9 +238,10 @@ def reordered(solver: _SymmetricSolver, nV: int, vecs, mats):
 
 def _march(kernel, n_t: int, wheels_block: Callable, solver, cache: _ColumnCache, node_of,
            n_wheels: int, head: tuple, tail: tuple, stats: np.ndarray, rail_x_m: np.ndarray,
-           wheel_offsets_m: np.ndarray) -> int:  # fmt: skip
+           wheel_offsets_m: np.ndarray, n_groups: int) -> int:  # fmt: skip
     """Run a fused kernel over steps 1..n_t-1 in blocks of ``_BLOCK_STEPS``, the wheel data of a
-    block evaluated at once, the column cache enlarged when the kernel reports it full.
+    block evaluated at once, the column cache enlarged when the kernel reports it full. The
+    pair blocks are per group of wheel positions (``n_groups``; 0: one, without a group axis).
     ``head`` are the kernel's arguments after the wheel data and before the factor, ``tail``
     those after the cache; the track–bridge parts of both must be in the reordered numbering
     of the factor (``reordered``). Returns the columns computed."""
@@ -268,10 +269,11 @@ def _march(kernel, n_t: int, wheels_block: Callable, solver, cache: _ColumnCache
     store = np.empty((cap, rail.size))
     free = np.arange(cap - 1, -1, -1, dtype=np.int64)
     stats[2] = cap
+    lead = (n_groups,) if n_groups else ()
     pairs = (
-        np.zeros((n_wheels, n_wheels, 4, 4)),
-        np.full((n_wheels, 4), -1, dtype=np.int64),
-        np.zeros(n_wheels, dtype=np.bool_),
+        np.zeros((*lead, n_wheels, n_wheels, 4, 4)),
+        np.full((*lead, n_wheels, 4), -1, dtype=np.int64),
+        np.zeros((*lead, n_wheels), dtype=np.bool_),
     )
     k = 1
     while k < n_t:
@@ -420,14 +422,16 @@ class Histories:
 
     @classmethod
     def empty(cls, tm: TrainMatrices, n_t: int, n_rows: int) -> Histories:
-        return cls.lanes(tm, 1, n_t, n_rows)[0][0]
+        return cls.lanes(tm, [n_t], n_rows)[0][0]
 
     @classmethod
     def lanes(
-        cls, tm: TrainMatrices, n_lanes: int, n_t: int, n_rows: int
+        cls, tm: TrainMatrices, n_ts: Sequence[int], n_rows: int
     ) -> tuple[list[Histories], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
-        """The histories of ``n_lanes`` passages marched together: one per lane, each a view of
-        the (lanes × steps × ...) arrays returned beside them (the batched kernel's)."""
+        """The histories of passages marched together, one per lane with ``n_ts[l]`` steps:
+        each a view of the (lanes × longest × ...) arrays returned beside them (the batched
+        kernel's)."""
+        n_lanes, n_t = len(n_ts), max(n_ts)
         body_dofs = np.concatenate(tm.body_bounce_dofs).astype(int)
         names = tuple(tm.dof_names[i].removesuffix(" bounce") for i in body_dofs)
         arrays = (
@@ -437,7 +441,10 @@ class Histories:
             np.empty((n_lanes, n_t, body_dofs.size)),
         )
         disp, acc, Q, body = arrays
-        hists = [cls(disp[c], acc[c], Q[c], body[c], body_dofs, names) for c in range(n_lanes)]
+        hists = [
+            cls(disp[c, :m], acc[c, :m], Q[c, :m], body[c, :m], body_dofs, names)
+            for c, m in enumerate(n_ts)
+        ]
         return hists, arrays
 
     def record(self, k: int, p: Passage, nV: int, u, acc, Q) -> None:
@@ -481,11 +488,13 @@ class TrackFactor:
         if k % 256 == 0 and dofs.size:
             self.cache.drop_below(self.node_of, int(self.node_of[dofs.min()]) - 2)
 
-    def march(self, kernel, p: Passage, n_wheels: int, head: tuple, tail: tuple, stats, block):
-        """Run a fused kernel (:func:`_march`) and keep the count of computed columns."""
+    def march(self, kernel, p: Passage, n_wheels: int, head: tuple, tail: tuple, stats, block,
+              n_groups: int = 0) -> None:  # fmt: skip
+        """Run a fused kernel (:func:`_march`) over the steps of ``p`` and keep the count of
+        computed columns."""
         self.cache.computed = _march(kernel, p.t_s.size, block, self.solver, self.cache,
                                      self.node_of, n_wheels, head, tail, stats, p.S.rail.x_m,
-                                     p.tm.wheel_offsets_m)  # fmt: skip
+                                     p.tm.wheel_offsets_m, n_groups)  # fmt: skip
 
 
 def passage_info(p: Passage, contact: dict, f: TrackFactor, t_fact: float, t_loop: float,

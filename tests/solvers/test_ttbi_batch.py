@@ -70,6 +70,34 @@ def test_batch_equals_single_passages(track):
 
 
 @pytest.mark.skipif(not ttbi_kernels.HAVE_NUMBA, reason="the batched march is a numba kernel")
+def test_speeds_batch_equals_single_passages():
+    """Passages at different speeds (different wheel positions at every step, different
+    lengths: the fastest lane ends first and leaves the batch) and profiles in one batch, each
+    against its single passage on the same modelled track (``track_after_m`` given, as the
+    sweeps do, so that the system does not depend on the batch)."""
+    speeds = [55.0, 70.0, 70.0, 90.0]
+    profs = [PROFILES[1], PROFILES[0], PROFILES[2], PROFILES[2]]
+    ends = [30.0, 30.0, 30.0, 36.0]  # the 90 m/s lane runs further, yet ends first
+    kw = {**KW, "track": SlabTrack.paper_v(), "track_after_m": 32.0}
+    kw.pop("x_end_m")
+    batch = solve_ttbi_batch(BRIDGE, TRAIN, speeds, profiles=profs, x_end_m=ends, **kw)
+    n_steps = [r.info["n_steps"] for r in batch]
+    assert n_steps[3] < n_steps[1] < n_steps[0]  # lanes of three lengths
+    for v, prof, x1, b in zip(speeds, profs, ends, batch, strict=True):
+        a = solve_ttbi(BRIDGE, TRAIN, v, profile=prof, x_end_m=x1, **kw)
+        assert b.t_s.size == a.t_s.size and b.info["speed_ms"] == v
+        close(b.deck_disp_m, a.deck_disp_m)
+        close(b.deck_acc_ms2, a.deck_acc_ms2)
+        close(b.contact_force_n, a.contact_force_n)
+        close(b.body_acc_ms2, a.body_acc_ms2)
+        assert np.array_equal(b.contact_loss_s, a.contact_loss_s)
+        assert b.info["contact_iterations_total"] == a.info["contact_iterations_total"]
+    assert batch[3].contact_loss_s.max() > 0
+    with pytest.raises(ValueError, match="one value per profile"):
+        solve_ttbi_batch(BRIDGE, TRAIN, speeds[:2], profiles=profs, x_end_m=ends, **kw)
+
+
+@pytest.mark.skipif(not ttbi_kernels.HAVE_NUMBA, reason="the batched march is a numba kernel")
 def test_embankment_batch_equals_single_passages():
     kw = dict(track=SlabTrack.paper_v(), bridge_length_m=12.0, contact="hertz", dt_s=5e-4,
               reference_frequencies_hz=(5.0, 20.0), x_start_m=-4.0, x_end_m=30.0)  # fmt: skip
@@ -94,8 +122,8 @@ def test_sweep_batches_keep_every_worker_busy():
     from eurocheck.solvers.ttbi_sweep import MAX_BATCH, batches
 
     assert batches(8, 1, 1) == [range(0, 8)]  # one worker: one batch
-    assert batches(8, 1, 2) == [range(0, 4), range(4, 8)]  # two workers, one (train, speed)
-    assert batches(8, 2, 2) == [range(0, 8)]  # two (train, speed): one batch each
+    assert batches(8, 1, 2) == [range(0, 4), range(4, 8)]  # two workers, one train
+    assert batches(8, 2, 2) == [range(0, 8)]  # two trains: one batch each
     assert batches(3, 1, 8) == [range(0, 1), range(1, 2), range(2, 3)]
     assert batches(40, 1, 1) == [range(0, 16), range(16, 32), range(32, 40)]
     assert MAX_BATCH == 16
