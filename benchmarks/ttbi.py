@@ -113,17 +113,21 @@ def run_case(name: str, quick: bool, **kw):
         )
     if name == "hslm-a1-slab-hertz-profiles":
         return _profiles_batch(kw.get("batch", 1), quick)
+    if name == "hslm-a1-slab-hertz-speeds":
+        return _profiles_batch(kw.get("batch", 1), quick, speeds=True)
     raise ValueError(name)
 
 
-def _profiles_batch(batch: int, quick: bool):
+def _profiles_batch(batch: int, quick: bool, speeds: bool = False):
     """HSLM-A1 at 320 km/h over the 20 m deck of ``ttbi-slab-20m-irregular.yaml`` on the
     Paper V slab track with Hertz contact, ``batch`` German low-disturbance rail profiles
     (σ 1 mm in D1, 1–150 m) marched together (``solve_ttbi_batch``); the passage of the
     example (the first wheelset 359 m before the deck, 0.4 s free vibration), shortened with
-    ``--quick``. Returns the first lane's result with the batch's CPU time in ``info``."""
+    ``--quick``. With ``speeds``: the smooth rail at ``batch`` speeds from 320 km/h down in
+    10 km/h steps instead (a sweep's batch: each passage to its own end, the track as far as the
+    fastest needs). Returns the first lane's result with the batch's CPU time in ``info``."""
     from eurocheck.checks import load_ruleset
-    from eurocheck.solvers.ttbi import solve_ttbi_batch
+    from eurocheck.solvers.ttbi import default_track_after_m, solve_ttbi_batch
     from eurocheck.structure import Support, build_beam
     from eurocheck.track import SlabTrack
     from eurocheck.track.irregularity import spectrum, synthesise
@@ -139,6 +143,20 @@ def _profiles_batch(batch: int, quick: bool):
     v = 320 / 3.6
     x0 = -60.0 if quick else -359.0
     x1 = -20.0 if quick else 20.0 + train.length_m + 0.4 * v
+    if speeds:
+        vs = [(320 - 10 * k) / 3.6 for k in range(batch)]
+        ends = [x1 - 0.4 * (v - vk) if not quick else x1 for vk in vs]
+        c0 = time.process_time()
+        out = solve_ttbi_batch(bridge, train, vs, profiles=[None] * batch,
+                               bridge_damping_ratio=0.01, dt_s=1e-3, track=SlabTrack.paper_v(),
+                               contact="hertz", x_start_m=x0, x_end_m=ends,
+                               track_after_m=default_track_after_m(SlabTrack.paper_v(), 20.0,
+                                                                   max(ends)),
+                               bridge_damping="modal",
+                               bridge_modes=3)  # fmt: skip
+        res = out[0]
+        res.info["batch_cpu_s"] = time.process_time() - c0
+        return res
     profiles = []
     for k in range(batch):
         real = synthesise(spectrum("german-low"), x0_m=x0 - train.length_m - 10.0,
@@ -264,28 +282,30 @@ def main() -> None:
 
 
 def batch_table(quick: bool) -> None:
-    """Core-seconds per passage against the batch size (rail profiles marched together), and
-    where a passage's time goes. One run after the warm-up: a batch of 16 full passages is
-    minutes; the batch of 1 is the single-passage march of the previous release's kernel."""
+    """Core-seconds per passage against the batch size (rail profiles, or speeds, marched
+    together), and where a passage's time goes. One run after the warm-up: a batch of 16 full
+    passages is minutes; the batch of 1 is the single-passage march."""
     print(
-        "\nbatch: HSLM-A1 at 320 km/h, 20 m deck, slab track, Hertz contact, German low "
-        "profiles marched together" + (" [quick: shortened]" if quick else "")
+        "\nbatch: HSLM-A1, 20 m deck, slab track, Hertz contact; at 320 km/h on German low "
+        "profiles, or on the smooth rail at speeds from 320 km/h down in 10 km/h steps, "
+        "marched together" + (" [quick: shortened]" if quick else "")
     )
     print(
-        f"{'batch':>5} {'wall s':>8} {'core-s/passage':>15} {'loop s/passage':>15} "
+        f"{'lanes':<9} {'batch':>5} {'wall s':>8} {'core-s/passage':>15} {'loop s/passage':>15} "
         f"{'factorise s':>11} {'other s':>8} {'speed-up':>8}"
     )
-    base = None
-    for size in [1, 4] if quick else [1, 4, 16]:
-        m = measure("hslm-a1-slab-hertz-profiles", 1, quick, batch=size)
-        per = m["cpu_s"] / size
-        base = base or per
-        other = m["wall_s"] - m["loop_s"] * size - m["factorisation_s"]
-        print(
-            f"{size:>5} {m['wall_s']:>8.2f} {per:>15.2f} {m['loop_s']:>15.2f} "
-            f"{m['factorisation_s']:>11.3f} {other:>8.2f} {base / per:>7.2f}x",
-            flush=True,
-        )
+    for lanes in ("profiles", "speeds"):
+        base = None
+        for size in [1, 4] if quick else [1, 4, 16]:
+            m = measure(f"hslm-a1-slab-hertz-{lanes}", 1, quick, batch=size)
+            per = m["cpu_s"] / size
+            base = base or per
+            other = m["wall_s"] - m["loop_s"] * size - m["factorisation_s"]
+            print(
+                f"{lanes:<9} {size:>5} {m['wall_s']:>8.2f} {per:>15.2f} {m['loop_s']:>15.2f} "
+                f"{m['factorisation_s']:>11.3f} {other:>8.2f} {base / per:>7.2f}x",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":
