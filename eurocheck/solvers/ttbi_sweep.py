@@ -444,10 +444,12 @@ def batches(n_lanes: int, n_groups: int, jobs: int) -> list[range]:
     """How the ``n_lanes`` passages of each group (a train's speeds and rail profiles) are
     split into batches marched together: as large as possible (at most :data:`MAX_BATCH`), yet
     with at least ``jobs`` batches in all when there are enough passages, so that every worker
-    is busy."""
+    is busy. The lanes are dealt to the batches in turn (lanes are ordered by speed, so every
+    batch gets slow and fast passages alike and the batches cost about the same)."""
     per_group = max(1, math.ceil(jobs / max(n_groups, 1))) if jobs > 1 else 1
     size = max(1, min(MAX_BATCH, math.ceil(n_lanes / per_group)))
-    return [range(i, min(i + size, n_lanes)) for i in range(0, n_lanes, size)]
+    n_batches = math.ceil(n_lanes / size)
+    return [range(i, n_lanes, n_batches) for i in range(n_batches)]
 
 
 def _batched(fn: Callable, tasks: list, per_train: int, jobs: int, args_of: Callable):
@@ -457,13 +459,19 @@ def _batched(fn: Callable, tasks: list, per_train: int, jobs: int, args_of: Call
     profiles)`` giving ``fn``'s argument for the batch's passages; results flattened back into
     the order of ``tasks``."""
     n_trains = len(tasks) // per_train
-    batch_args = []
+    batch_args, batch_tasks = [], []
     for first in range(0, len(tasks), per_train):
         for chunk in batches(per_train, n_trains, jobs):
             lanes = [tasks[first + i] for i in chunk]
             batch_args.append(args_of(lanes[0][1], [t[2] for t in lanes], [t[4] for t in lanes]))
-    for results in _passages(fn, batch_args, jobs):
-        yield from results
+            batch_tasks.append([first + i for i in chunk])
+    done: dict[int, TTBIResult] = {}
+    upto = 0  # results are yielded in the order of tasks as soon as they are complete
+    for ix, results in zip(batch_tasks, _passages(fn, batch_args, jobs), strict=True):
+        done.update(zip(ix, results, strict=True))
+        while upto in done:
+            yield done.pop(upto)
+            upto += 1
 
 
 def _track_after_m(setup: TTBISetup, bridge_length_m: float, vehicles: VehicleTrain,

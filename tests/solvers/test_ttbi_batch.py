@@ -122,9 +122,11 @@ def test_sweep_batches_keep_every_worker_busy():
     from eurocheck.solvers.ttbi_sweep import MAX_BATCH, batches
 
     assert batches(8, 1, 1) == [range(0, 8)]  # one worker: one batch
-    assert batches(8, 1, 2) == [range(0, 4), range(4, 8)]  # two workers, one train
+    # two workers, one train: the lanes (ordered by speed) dealt in turn, slow and fast in each
+    assert batches(8, 1, 2) == [range(0, 8, 2), range(1, 8, 2)]
     assert batches(8, 2, 2) == [range(0, 8)]  # two trains: one batch each
     assert batches(3, 1, 8) == [range(0, 1), range(1, 2), range(2, 3)]
-    assert batches(40, 1, 1) == [range(0, 16), range(16, 32), range(32, 40)]
+    assert [len(b) for b in batches(40, 1, 1)] == [14, 13, 13]  # at most MAX_BATCH
+    assert sorted(i for b in batches(40, 1, 1) for i in b) == list(range(40))
     assert MAX_BATCH == 16
     assert batches(1, 5, 2) == [range(0, 1)]
