@@ -104,12 +104,16 @@ from eurocheck.trains.vehicles import WHEELS_PER_WHEELSET, VehicleTrain
 
 __all__ = [
     "DT_MAX_S",
+    "MAX_BATCH",
+    "MAX_BATCH_SAMPLES",
     "MAX_HISTORY_SAMPLES",
     "MAX_STEP_DOFS",
     "SECTION_LOCATION_COLUMNS",
     "STEPS_PER_PERIOD",
     "PassageSize",
     "TTBISetup",
+    "batch_size_limit",
+    "batches",
     "car_body_evaluation_text",
     "car_body_run_in_s",
     "deck_filter_text",
@@ -438,30 +442,40 @@ SMOOTH = "smooth"
 #: index work, so the time per passage falls with the batch up to about this size (measured:
 #: benchmarks/ttbi.py, the batch table).
 MAX_BATCH = 16
+#: Most history values the passages of one batch record together (``MAX_HISTORY_SAMPLES`` is
+#: one passage's limit): 0.8 GB of float64 per worker; batches of long passages are smaller.
+MAX_BATCH_SAMPLES = 1e8
 
 
-def batches(n_lanes: int, n_groups: int, jobs: int) -> list[range]:
+def batches(n_lanes: int, n_groups: int, jobs: int, max_size: int = MAX_BATCH) -> list[range]:
     """How the ``n_lanes`` passages of each group (a train's speeds and rail profiles) are
-    split into batches marched together: as large as possible (at most :data:`MAX_BATCH`), yet
+    split into batches marched together: as large as possible (at most ``max_size``), yet
     with at least ``jobs`` batches in all when there are enough passages, so that every worker
     is busy. The lanes are dealt to the batches in turn (lanes are ordered by speed, so every
     batch gets slow and fast passages alike and the batches cost about the same)."""
     per_group = max(1, math.ceil(jobs / max(n_groups, 1))) if jobs > 1 else 1
-    size = max(1, min(MAX_BATCH, math.ceil(n_lanes / per_group)))
+    size = max(1, min(max_size, math.ceil(n_lanes / per_group)))
     n_batches = math.ceil(n_lanes / size)
     return [range(i, n_lanes, n_batches) for i in range(n_batches)]
 
 
-def _batched(fn: Callable, tasks: list, per_train: int, jobs: int, args_of: Callable):
+def batch_size_limit(samples_per_passage: float) -> int:
+    """Most passages of ``samples_per_passage`` recorded values in one batch:
+    :data:`MAX_BATCH`, fewer where their histories would pass :data:`MAX_BATCH_SAMPLES`."""
+    return int(max(1, min(MAX_BATCH, MAX_BATCH_SAMPLES // max(samples_per_passage, 1.0))))
+
+
+def _batched(fn: Callable, tasks: list, per_train: int, jobs: int, args_of: Callable,
+             max_size: int):  # fmt: skip
     """``fn`` over the batches of ``tasks`` (``(train, vehicles, speed, realisation,
     profile)``, ordered by train, speed, profile, ``per_train`` of each train; a batch is
-    consecutive (speed, profile) of one train, :func:`batches`), ``args_of(vehicles, speeds,
-    profiles)`` giving ``fn``'s argument for the batch's passages; results flattened back into
-    the order of ``tasks``."""
+    (speed, profile) lanes of one train, at most ``max_size``, :func:`batches`),
+    ``args_of(vehicles, speeds, profiles)`` giving ``fn``'s argument for the batch's passages;
+    results yielded in the order of ``tasks``."""
     n_trains = len(tasks) // per_train
     batch_args, batch_tasks = [], []
     for first in range(0, len(tasks), per_train):
-        for chunk in batches(per_train, n_trains, jobs):
+        for chunk in batches(per_train, n_trains, jobs, max_size):
             lanes = [tasks[first + i] for i in chunk]
             batch_args.append(args_of(lanes[0][1], [t[2] for t in lanes], [t[4] for t in lanes]))
             batch_tasks.append([first + i for i in chunk])
@@ -568,6 +582,15 @@ def _section_columns(pts, m_max, m_min, v_abs, m_stat_max, m_stat_min) -> dict[s
         **dict(zip(SECTION_LOCATION_COLUMNS, (float(pts[i]) for i in (i_max, i_min, i_v)),
                    strict=True)),
     }  # fmt: skip
+
+
+def _reference_samples(vehicles: VehicleTrain, v: float, setup: TTBISetup,
+                       bridge_length_m: float, t_free: float) -> float:  # fmt: skip
+    """The history values a passage without the bridge records (contact forces, car bodies)."""
+    travel = passage_end_m(bridge_length_m, vehicles, v, t_free) + setup.approach_m
+    tm = vehicles.matrices()
+    bodies = sum(int(np.size(d)) for d in tm.body_bounce_dofs)
+    return (math.ceil(travel / (v * setup.dt_s)) + 1) * (2 * tm.n_wheels + bodies + 2)
 
 
 def _reference_passage(args: tuple) -> list[TTBIResult]:
@@ -760,7 +783,9 @@ def solve_ttbi_sweep(
         after = _track_after_m(setup, beam.length_m, vt, speeds, t_free)
         return beam, vt, vs, zeta, pts, setup, ps, t_free, after
 
-    results_iter = _batched(_passage, tasks, speeds.size * len(profiles), jobs, args_of)
+    limit = min(batch_size_limit(passage_size(beam, vt, speeds.min(), setup, pts.size).samples)
+                for _, vt in trains)  # fmt: skip
+    results_iter = _batched(_passage, tasks, speeds.size * len(profiles), jobs, args_of, limit)
     rows: list[dict[str, Any]] = []
     # per row: down, up, |acc|, sagging, hogging, |shear| at every point
     per_point: list[tuple[np.ndarray, ...]] = []
@@ -976,8 +1001,11 @@ def solve_ttbi_reference_sweep(
         after = _track_after_m(setup, float(bridge_length_m), vt, speeds, t_free)
         return vt, vs, setup, float(bridge_length_m), freqs, ps, t_free, after
 
+    v_min = float(speeds.min())
+    limit = min(batch_size_limit(_reference_samples(vt, v_min, setup, float(bridge_length_m),
+                                                    t_free)) for _, vt in trains)  # fmt: skip
     results = _batched(_reference_passage, tasks, speeds.size * len(setup.profiles()), jobs,
-                       args_of)  # fmt: skip
+                       args_of, limit)  # fmt: skip
     for n, ((train, vt, v, k, _), r) in enumerate(zip(tasks, results, strict=True)):
         vc = _vehicle_columns(r, vt, wheel_indices, setup)
         _refuse(passage_problem(r, vc.car_body_acc_ms2), train.name, v, k, model)

@@ -130,3 +130,15 @@ def test_sweep_batches_keep_every_worker_busy():
     assert sorted(i for b in batches(40, 1, 1) for i in b) == list(range(40))
     assert MAX_BATCH == 16
     assert batches(1, 5, 2) == [range(0, 1)]
+    assert batches(8, 1, 1, max_size=3) == [range(0, 8, 3), range(1, 8, 3), range(2, 8, 3)]
+
+
+def test_batch_memory_is_bounded():
+    """A batch's histories stay within MAX_BATCH_SAMPLES (0.8 GB): long passages (a slow
+    speed, a long approach) are marched in smaller batches, down to one at a time."""
+    from eurocheck.solvers.ttbi_sweep import MAX_BATCH, MAX_BATCH_SAMPLES, batch_size_limit
+
+    assert batch_size_limit(2.8e6) == MAX_BATCH  # the irregular example's passage: 16 lanes
+    assert batch_size_limit(2e7) == 5
+    assert batch_size_limit(2e7) * 2e7 <= MAX_BATCH_SAMPLES
+    assert batch_size_limit(5e8) == 1
