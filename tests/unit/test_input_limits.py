@@ -4,6 +4,7 @@ memory (the inputs here would take minutes and gigabytes without the limits)."""
 
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
 
@@ -193,7 +194,11 @@ def test_a_deck_too_long_for_the_default_elements():
 
 
 def test_deep_nesting_is_said_in_words():
-    (msg,) = problems(GOOD + "x: " + "[" * 5000 + "]" * 5000 + "\n")
+    """Nesting deeper than Python's recursion allows. ruamel's composer recurses about four
+    frames per level (under the default limit of 1000, 247 levels are already too deep), so half
+    the limit is twice too deep; 5000 levels took 30 s to scan, for the same error."""
+    depth = sys.getrecursionlimit() // 2
+    (msg,) = problems(GOOD + "x: " + "[" * depth + "]" * depth + "\n")
     assert msg == (
         "bridge.yaml: is nested too deeply (lists or mappings hundreds of levels inside each "
         "other), expected a case file"
