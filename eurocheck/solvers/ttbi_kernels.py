@@ -441,7 +441,8 @@ def rigid_march(
     k0, k1, kb, on_b, dofs_b, N0_b, N1_b, N2_b, r_b, r1_b, r2_b,
     u, vel, acc,
     a0, a1, a2, a3, b2, b3, v, grav,
-    mvp, mvi, mvd, cvp, cvi, cvd, fVc, NV, kp, cp, mw, fw, aip, aii, aid, AVinvNVt, NVAinvNVt,
+    mvp, mvi, mvd, cvp, cvi, cvd, fVc, nvp, nvi, nvd, kp, cp, mw, fw, aip, aii, aid, AVinvNVt,
+    NVAinvNVt,
     Mp, Mi, Md, Cp, Ci, Cd,
     ep, ef, ev, rd,
     slot, free, nfree_in, store, rail, pos, node_of, node_dofs,
@@ -450,7 +451,12 @@ def rigid_march(
     disp_h, acc_h, Q_h, body_h, stats,
 ):  # fmt: skip
     """Rigid-contact steps k0..k1-1 (the numpy Woodbury loop of ``solve_ttbi``).
-    ``stats``: [unused, columns computed, free slots]. Returns the step reached."""
+    ``stats``: [unused, columns computed, free slots]. Returns the step reached.
+
+    ``N_V`` comes as CSR (``nvp``, ``nvi``, ``nvd``: a wheelset's row couples it to the couple of
+    body DOFs above it), and a wheelset off the running beam (``on`` False: its shape functions
+    are zero) adds nothing to the beam-side sums, so both are skipped: the sums keep their order
+    and lose only exact zeros (bitwise the dense loops' results)."""
     nV = fVc.size
     nS = rd.size
     n = nV + nS
@@ -490,12 +496,13 @@ def rigid_march(
             b[p] = fVc[p]
         for i in range(nw):
             w = kp[i] * r[i] + cp[i] * v * r1[i]
-            be = 0.0
-            for c in range(4):
-                be += N0[i, c] * B[nV + dofs[i, c]]
-            w -= cp[i] * be
-            for p in range(nV):
-                b[p] += NV[i, p] * w
+            if on[i]:
+                be = 0.0
+                for c in range(4):
+                    be += N0[i, c] * B[nV + dofs[i, c]]
+                w -= cp[i] * be
+            for q in range(nvp[i], nvp[i + 1]):
+                b[nvi[q]] += nvd[q] * w
         _csr_matvec(mvp, mvi, mvd, A, 0, b, 0)
         _csr_matvec(cvp, cvi, cvd, B, 0, b, 0)
         for p in range(nV, n):
@@ -503,10 +510,12 @@ def rigid_march(
         _csr_matvec(Mp, Mi, Md, A, nV, b, nV)
         _csr_matvec(Cp, Ci, Cd, B, nV, b, nV)
         for i in range(nw):
+            if not on[i]:
+                continue
             fT = -(mw[i] * grav + fw[i] + mw[i] * v * v * r2[i] + kp[i] * r[i] + cp[i] * v * r1[i])
             bvw = 0.0
-            for p in range(nV):
-                bvw += NV[i, p] * B[p]
+            for q in range(nvp[i], nvp[i + 1]):
+                bvw += nvd[q] * B[nvi[q]]
             s0 = 0.0
             s1 = 0.0
             for c in range(4):
@@ -560,8 +569,8 @@ def rigid_march(
                     cap[na + p, q] = t
                     cap[p, na + q] = aw[i] * NVAinvNVt[i, act[q]]
                 s = 0.0
-                for c in range(nV):
-                    s += NV[i, c] * yV[c]
+                for c in range(nvp[i], nvp[i + 1]):
+                    s += nvd[c] * yV[nvi[c]]
                 s0 = 0.0
                 t = 0.0
                 for ca in range(4):
@@ -598,22 +607,23 @@ def rigid_march(
             s_1u = 0.0
             s_1v = 0.0
             s_2u = 0.0
-            for c in range(4):
-                d = nV + dofs[i, c]
-                s_u += N0[i, c] * u[d]
-                s_v += N0[i, c] * vel[d]
-                s_a += N0[i, c] * acc[d]
-                s_1u += N1[i, c] * u[d]
-                s_1v += N1[i, c] * vel[d]
-                s_2u += N2[i, c] * u[d]
+            if on[i]:
+                for c in range(4):
+                    d = nV + dofs[i, c]
+                    s_u += N0[i, c] * u[d]
+                    s_v += N0[i, c] * vel[d]
+                    s_a += N0[i, c] * acc[d]
+                    s_1u += N1[i, c] * u[d]
+                    s_1v += N1[i, c] * vel[d]
+                    s_2u += N2[i, c] * u[d]
             uw = s_u + r[i]
             uwd = s_v + v * s_1u + v * r1[i]
             uwdd = s_a + 2 * v * s_1v + v * v * s_2u + v * v * r2[i]
             nu = 0.0
             nv = 0.0
-            for p in range(nV):
-                nu += NV[i, p] * u[p]
-                nv += NV[i, p] * vel[p]
+            for q in range(nvp[i], nvp[i + 1]):
+                nu += nvd[q] * u[nvi[q]]
+                nv += nvd[q] * vel[nvi[q]]
             Q_h[k, i] = mw[i] * (uwdd + grav) + fw[i] + kp[i] * (uw - nu) + cp[i] * (uwd - nv)
         if k % 16 == 0 and na:
             nfree = _drop_columns(dofs, on, slot, free, nfree, node_of, rail)

@@ -265,7 +265,7 @@ def _rigid_march_kernel(p, rv: _RigidVehicle, f: TrackFactor, hist: Histories, u
     c = np.ascontiguousarray
     head = (u, vel, acc, *nm.scalars, p.speed_ms, float(p.gravity_m_s2),
             *csr(tm.M), *csr(tm.C), c(rv.fV_const, dtype=float),
-            c(rv.NV, dtype=float).reshape(nw, nV), c(rv.kp, dtype=float), c(rv.cp, dtype=float),
+            *csr(rv.NV), c(rv.kp, dtype=float), c(rv.cp, dtype=float),
             c(rv.mw, dtype=float), c(rv.fw, dtype=float), *csr(rv.AVinv),
             c(rv.AVinvNVt).reshape(nV, nw), c(rv.NVAinvNVt).reshape(nw, nw), *Mc, *Cc)  # fmt: skip
     tail = (*Pc, hist.body_dofs.astype(np.int64), *hist.kernel_arrays)

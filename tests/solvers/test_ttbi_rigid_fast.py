@@ -1,0 +1,110 @@
+"""The rigid-contact passage without a track made cheaper with the same numbers: the kernel's
+wheel rows ``N_V`` taken by their nonzeros and the wheelsets off the deck skipped in the beam-side
+sums, the wheel path's shape functions evaluated only on the beam, the car-body recursion in a
+compiled loop, the wheels' EN 14363 indices filtered in one call.
+
+The reference ``ttbi_rigid_reference.npz`` beside this file holds the histories the code gave
+before these changes (commit 986db8d; written by running this file as a script with that tree
+on ``PYTHONPATH``): every 20th step of a Manchester pair and of HSLM-A1 on a bare 12 m bridge,
+wheels entering and leaving it, with and without a rail irregularity. Where the order of the
+floating-point operations is unchanged (the kernel, the wheel path) the results are the same bit
+for bit; the compiled car-body loop sums in another order (1e-12 of the peak).
+"""
+
+from __future__ import annotations
+
+import functools
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from eurocheck.checks import en14363, load_ruleset
+from eurocheck.solvers import ttbi_kernels
+from eurocheck.solvers.car_body import car_body_points
+from eurocheck.solvers.ttbi import solve_ttbi
+from eurocheck.solvers.ttbi_sweep import wheel_forces_n
+from eurocheck.structure import Support, build_beam
+from eurocheck.track.profiles import SplineProfile
+from eurocheck.trains.hslm_vehicles import hslm_a_vehicles
+from eurocheck.trains.vehicles import BogieVehicle, VehicleTrain
+
+REFERENCE = Path(__file__).with_name("ttbi_rigid_reference.npz")
+RULES = load_ruleset()
+BRIDGE = build_beam(
+    [12.0], [35e9 * 2.0], [20000.0], [Support.pinned(), Support.pinned()], element_length_m=0.3
+)
+XP = np.linspace(-500.0, 80.0, 2901)
+PROFILE = SplineProfile(XP, 1e-3 * np.sin(XP / 3.0) * np.exp(-((XP / 200.0) ** 2)))
+#: (name, train, speed [m/s], dt [s], profile)
+CASES = {
+    "manchester-rough": ("manchester", 60.0, 1e-3, PROFILE),
+    "manchester-smooth": ("manchester", 60.0, 1e-3, None),
+    "hslm-rough": ("hslm", 80.0, 2e-3, PROFILE),
+}
+EVERY = 20
+FIELDS = ("deck_disp_m", "deck_acc_ms2", "contact_force_n", "body_acc_ms2")
+
+
+@functools.cache
+def train(name: str) -> VehicleTrain:
+    if name == "manchester":
+        return VehicleTrain.coupled([BogieVehicle.manchester_benchmark()] * 2)
+    return hslm_a_vehicles("A1", RULES)
+
+
+@functools.cache
+def passage(case: str):
+    name, v, dt, profile = CASES[case]
+    return solve_ttbi(BRIDGE, train(name), v, bridge_damping_ratio=0.02, dt_s=dt, profile=profile)
+
+
+def wheel_columns(r) -> np.ndarray:
+    """The EN 14363 indices of every wheel, one wheel at a time (the per-wheel function)."""
+    q, q0 = wheel_forces_n(r)
+    per = [en14363.wheel_force_indices(r.t_s, q[:, i], float(q0[i]), RULES) for i in range(q0.size)]
+    return np.array([[p[k] for k in sorted(p)] for p in per])
+
+
+def arrays(case: str) -> dict[str, np.ndarray]:
+    r = passage(case)
+    out = {f"{case}/{f}": getattr(r, f)[::EVERY] for f in FIELDS}
+    out[f"{case}/car_body"] = car_body_points(r, train(CASES[case][0])).acc_ms2[::EVERY]
+    out[f"{case}/wheels"] = wheel_columns(r)
+    return out
+
+
+@functools.cache
+def reference() -> dict[str, np.ndarray]:
+    with np.load(REFERENCE) as z:
+        return dict(z)
+
+
+needs_numba = pytest.mark.skipif(not ttbi_kernels.HAVE_NUMBA, reason="numba not installed")
+
+
+@needs_numba
+@pytest.mark.parametrize("case", list(CASES))
+def test_rigid_kernel_gives_the_reference_bit_for_bit(case):
+    r, ref = passage(case), reference()
+    assert r.info["contact"] == "rigid" and not r.info["counts"].get("rail")
+    for f in FIELDS:
+        assert np.array_equal(getattr(r, f)[::EVERY], ref[f"{case}/{f}"]), f
+
+
+@needs_numba
+@pytest.mark.parametrize("case", list(CASES))
+def test_car_body_points_and_wheel_indices_give_the_reference(case):
+    r, ref = passage(case), reference()
+    got = car_body_points(r, train(CASES[case][0])).acc_ms2[::EVERY]
+    want = ref[f"{case}/car_body"]
+    assert got.shape == want.shape
+    assert np.abs(got - want).max() <= 1e-12 * np.abs(want).max()
+    assert np.array_equal(wheel_columns(r), ref[f"{case}/wheels"])
+
+
+if __name__ == "__main__":  # write the reference with the tree on PYTHONPATH
+    data = {k: a for case in CASES for k, a in arrays(case).items()}
+    np.savez_compressed(sys.argv[1] if len(sys.argv) > 1 else REFERENCE, **data)
+    print({k: a.shape for k, a in data.items()})
