@@ -34,9 +34,10 @@ OPTIONAL_COLUMNS = ("wheel_force_max_n", "contact_loss_count", "contact_loss_tot
 
 
 def wheel_force_indices(
-    t_s: np.ndarray, Q_n: np.ndarray, Q0_n: float, ruleset: RuleSet
-) -> dict[str, float]:
-    """EN 14363 wheel-force indices of one wheel from its vertical contact force history.
+    t_s: np.ndarray, Q_n: np.ndarray, Q0_n: float | np.ndarray, ruleset: RuleSet
+) -> dict[str, float] | dict[str, np.ndarray]:
+    """EN 14363 wheel-force indices of one wheel, or of several, from its vertical contact
+    force history.
 
     Parameters
     ----------
@@ -46,32 +47,42 @@ def wheel_force_indices(
         Vertical wheel–rail contact force Q of the wheel [N], compressive positive (0 while in
         contact loss): per wheel, as EN 14363 limits it (the TTBI sweep passes half the 2D
         model's wheelset force, :func:`eurocheck.solvers.ttbi_sweep.wheel_forces_n`).
+        ``(n_t,)``, or ``(n_t, n)`` for ``n`` wheels (filtered in one call, each column as
+        alone).
     Q0_n
-        Static wheel load Q0 of the same wheel [N].
+        Static wheel load Q0 of the same wheel [N] (``(n,)`` for ``n`` wheels).
 
     Returns
     -------
     dict
         ``wheel_unloading_max`` ΔQ/Q0 = (Q0 − min Q_f)/Q0 of the filtered force [-],
         ``wheel_force_max_n`` max Q_f [N], and from the unfiltered force ``contact_loss_count``,
-        ``contact_loss_max_s`` (longest) and ``contact_loss_total_s`` [s].
+        ``contact_loss_max_s`` (longest) and ``contact_loss_total_s`` [s]: floats for one
+        wheel, ``(n,)`` arrays for ``n`` wheels.
     """
     f_c = ruleset.param("en14363.wheel-unloading", "f_lowpass")
     t = np.asarray(t_s, dtype=float)
     Q = np.asarray(Q_n, dtype=float)
+    Q0 = np.asarray(Q0_n, dtype=float)
     Qf = lowpass(t, Q, f_c)
     dt = float(np.mean(np.diff(t)))
-    lost = Q <= 0.0
-    edges = np.diff(np.concatenate(([0], lost.astype(int), [0])))
-    starts, ends = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]
-    durations = (ends - starts) * dt
-    return {
-        "wheel_unloading_max": float((Q0_n - Qf.min()) / Q0_n),
-        "wheel_force_max_n": float(Qf.max()),
-        "contact_loss_count": float(len(durations)),
-        "contact_loss_max_s": float(durations.max()) if len(durations) else 0.0,
-        "contact_loss_total_s": float(durations.sum()),
+    Qc = Q.reshape(Q.shape[0], -1)
+    loss = np.zeros((3, Qc.shape[1]))  # count, longest, total
+    for i in np.nonzero((Qc <= 0.0).any(axis=0))[0]:
+        edges = np.diff(np.concatenate(([0], (Qc[:, i] <= 0.0).astype(int), [0])))
+        starts, ends = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]
+        durations = (ends - starts) * dt
+        loss[:, i] = len(durations), durations.max(), durations.sum()
+    out = {
+        "wheel_unloading_max": (Q0 - Qf.min(axis=0)) / Q0,
+        "wheel_force_max_n": Qf.max(axis=0),
+        "contact_loss_count": loss[0],
+        "contact_loss_max_s": loss[1],
+        "contact_loss_total_s": loss[2],
     }
+    if Q.ndim == 1:
+        return {k: float(np.reshape(v, -1)[0]) for k, v in out.items()}
+    return out
 
 
 def check_running_safety(responses: Sequence[Response], ruleset: RuleSet) -> list[Finding]:

@@ -10,7 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from eurocheck.solvers import ttbi_kernels as tk
 from eurocheck.solvers.ttbi import BETA, GAMMA, TTBIResult
+from eurocheck.solvers.ttbi_system import csr
 from eurocheck.trains.vehicles import MultibodyVehicle, VehicleTrain, as_multibody
 
 __all__ = [
@@ -18,6 +20,7 @@ __all__ = [
     "car_body_frequency_hz",
     "car_body_points",
     "car_body_response",
+    "linear_recursion",
     "max_or_nan",
 ]
 
@@ -136,17 +139,47 @@ def car_body_response(
     lhs = np.eye(2 * nc) - 0.5 * dt_s * A
     T = np.linalg.solve(lhs, np.eye(2 * nc) + 0.5 * dt_s * A)
     G = np.linalg.solve(lhs, np.vstack([np.zeros((nc, nc)), 0.5 * dt_s * Minv]))
-    Gq = (p[:-1] + p[1:]) @ G.T
-    x = np.zeros((n_t, 2 * nc))
-    state = np.zeros(2 * nc)
-    for k in range(1, n_t):
-        state = T @ state + Gq[k - 1]
-        x[k] = state
+    x = linear_recursion(T, (p[:-1] + p[1:]) @ G.T)
     out = (p - x[:, nc:] @ Cc.T - x[:, :nc] @ Kc.T) @ Minv.T  # equilibrium: M ü = p − C u̇ − K u
     pitch = np.full((n_t, len(cars)), np.nan)
     for i, j in enumerate(pitched):
         pitch[:, cars.index(j)] = out[:, len(cars) + i]
     return out[:, : len(cars)], pitch
+
+
+def linear_recursion(T: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """``x_0 = 0``, ``x_k = T x_{k-1} + g_{k-1}`` for k = 1..len(g): (len(g) + 1) × n.
+
+    With numba, a compiled loop over the nonzeros of ``T`` (the car bodies of a vehicle are
+    uncoupled, so ``T`` is block diagonal: a few entries per row); without, ``T @ x`` step by
+    step. The two agree to rounding (the sums are in another order)."""
+    n_t, n = g.shape[0] + 1, T.shape[0]
+    if tk.HAVE_NUMBA:
+        x = np.empty((n_t, n))
+        _recursion_numba(*csr(T), np.ascontiguousarray(g, dtype=float), x)
+        return x
+    x = np.zeros((n_t, n))
+    state = np.zeros(n)
+    for k in range(1, n_t):
+        state = T @ state + g[k - 1]
+        x[k] = state
+    return x
+
+
+if tk.HAVE_NUMBA:
+    import numba
+
+    @numba.njit(cache=True, nogil=True)
+    def _recursion_numba(tp, ti, td, g, x):  # pragma: no cover - compiled
+        n = x.shape[1]
+        for i in range(n):
+            x[0, i] = 0.0
+        for k in range(1, x.shape[0]):
+            for i in range(n):
+                s = 0.0
+                for q in range(tp[i], tp[i + 1]):
+                    s += td[q] * x[k - 1, ti[q]]
+                x[k, i] = s + g[k - 1, i]
 
 
 def car_body_points(r: TTBIResult, vehicles: VehicleTrain) -> CarBodyPoints:

@@ -573,18 +573,19 @@ def wheel_forces_n(r: TTBIResult) -> tuple[np.ndarray, np.ndarray]:
 
 def _wheel_columns(r: TTBIResult, wheel_indices: WheelIndices) -> tuple[dict[str, float], int]:
     """The EN 14363 columns of the worst wheel (forces per wheel), and the index of the
-    wheelset of largest ΔQ/Q0."""
+    wheelset of largest ΔQ/Q0. The wheels go to ``wheel_indices`` at once (their forces as
+    the columns of one array: one filter call instead of one per wheel)."""
     q, q0 = wheel_forces_n(r)
-    per = [wheel_indices(r.t_s, q[:, i], float(q0[i])) for i in range(q0.size)]
-    unl = np.array([p["wheel_unloading_max"] for p in per])
+    per = wheel_indices(r.t_s, q, q0)
+    unl = np.asarray(per["wheel_unloading_max"], dtype=float)
     worst = int(np.argmax(unl))
     return {
         "wheel_unloading_max": float(unl.max()),
-        "contact_loss_max_s": max(p["contact_loss_max_s"] for p in per),
-        "wheel_force_max_n": max(p["wheel_force_max_n"] for p in per),
+        "contact_loss_max_s": float(np.max(per["contact_loss_max_s"])),
+        "wheel_force_max_n": float(np.max(per["wheel_force_max_n"])),
         "wheel_force_min_n": float((q0 * (1.0 - unl)).min()),
-        "contact_loss_count": float(sum(p["contact_loss_count"] for p in per)),
-        "contact_loss_total_s": max(p["contact_loss_total_s"] for p in per),
+        "contact_loss_count": float(sum(per["contact_loss_count"])),
+        "contact_loss_total_s": float(np.max(per["contact_loss_total_s"])),
     }, worst
 
 

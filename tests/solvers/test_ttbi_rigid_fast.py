@@ -108,3 +108,19 @@ if __name__ == "__main__":  # write the reference with the tree on PYTHONPATH
     data = {k: a for case in CASES for k, a in arrays(case).items()}
     np.savez_compressed(sys.argv[1] if len(sys.argv) > 1 else REFERENCE, **data)
     print({k: a.shape for k, a in data.items()})
+
+
+def test_wheel_force_indices_of_all_wheels_at_once_are_each_wheels():
+    """The 2-D call (one filter over the wheels' columns) gives every wheel's indices as the
+    call for that wheel alone, bit for bit, contact losses included."""
+    r = passage("hslm-rough")
+    q, q0 = wheel_forces_n(r)
+    q = q.copy()
+    q[100:130, 3] = 0.0  # two losses on wheel 3, one on wheel 7
+    q[400:405, 3] = -1.0
+    q[-20:, 7] = 0.0
+    both = en14363.wheel_force_indices(r.t_s, q, q0, RULES)
+    for i in range(q0.size):
+        one = en14363.wheel_force_indices(r.t_s, q[:, i], float(q0[i]), RULES)
+        assert {k: float(v[i]) for k, v in both.items()} == one
+    assert both["contact_loss_count"][[3, 7]].tolist() == [2.0, 1.0]
