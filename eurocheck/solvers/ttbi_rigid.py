@@ -6,6 +6,8 @@ step and the time march in numpy or in the fused numba kernel.
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import time
 from dataclasses import dataclass
 
@@ -272,12 +274,43 @@ def _rigid_march_kernel(p, rv: _RigidVehicle, f: TrackFactor, hist: Histories, u
     f.march(tk.rigid_march, p, nw, head, tail, stats, p.wheels.block)
 
 
+#: The factorised track–bridge blocks of this process for the fused kernel, by content (every
+#: speed of a train and every train of a bridge builds the same block with the same time step):
+#: key → factor. The kernel reads the factor and writes no more than the count of computed
+#: columns (kept on a copy of the column cache per passage); the numpy path fills its column
+#: cache, so it factorises every passage.
+_FACTORS: dict[tuple, TrackFactor] = {}
+
+
+def _track_factor(p: Passage) -> TrackFactor:
+    """``TrackFactor.of(p.S, p.nm)``, computed once per content of the block for the kernel."""
+    if not (tk.HAVE_NUMBA and p.method == "woodbury"):
+        return TrackFactor.of(p.S, p.nm)
+    S, nm = p.S, p.nm
+    mats = (m.tocsc() for m in (S.K, S.M, S.C))
+    key = (
+        nm.a0,
+        nm.a1,
+        S.rail.dof_index.tobytes(),
+        *(hash((m.indptr.tobytes(), m.indices.tobytes(), m.data.tobytes())) for m in mats),
+    )
+    f = _FACTORS.get(key)
+    if f is None:
+        f = TrackFactor.of(S, nm)
+        if not use_kernels(p.method, f.solver):
+            return f
+        _FACTORS[key] = f
+        while len(_FACTORS) > 4:
+            _FACTORS.pop(next(iter(_FACTORS)))
+    return dataclasses.replace(f, cache=copy.copy(f.cache))
+
+
 def rigid_passage(p: Passage) -> TTBIResult:
     """Time integration with rigid contact: the wheelset DOFs eliminated (eq. 2.2)."""
-    nm, nV = p.nm, p.tm.n_dofs
+    nV = p.tm.n_dofs
     t_f0 = time.perf_counter()
     u = _rigid_static(p)
-    f = TrackFactor.of(p.S, nm)
+    f = _track_factor(p)
     t_fact = time.perf_counter() - t_f0
     rv = _rigid_vehicle(p, f.AS)
     hist = Histories.empty(p.tm, p.t_s.size, p.deck_rows.shape[0])

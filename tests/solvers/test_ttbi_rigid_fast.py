@@ -124,3 +124,36 @@ def test_wheel_force_indices_of_all_wheels_at_once_are_each_wheels():
         one = en14363.wheel_force_indices(r.t_s, q[:, i], float(q0[i]), RULES)
         assert {k: float(v[i]) for k, v in both.items()} == one
     assert both["contact_loss_count"][[3, 7]].tolist() == [2.0, 1.0]
+
+
+@needs_numba
+def test_factor_is_computed_once_per_block_and_gives_the_same_passage(monkeypatch):
+    """The second speed of a train reuses the factorised track–bridge block of the first (same
+    block, same time step), bit for bit the passage of a fresh factorisation; another time step
+    is another block."""
+    from eurocheck.solvers import ttbi_rigid
+
+    def run(v, dt=1e-3):
+        return solve_ttbi(BRIDGE, train("manchester"), v, bridge_damping_ratio=0.02, dt_s=dt)
+
+    monkeypatch.setattr(ttbi_rigid, "_FACTORS", {})
+    fresh = run(50.0)
+    assert len(ttbi_rigid._FACTORS) == 1
+    run(60.0)
+    again = run(50.0)
+    assert len(ttbi_rigid._FACTORS) == 1
+    for f in FIELDS:
+        assert np.array_equal(getattr(fresh, f), getattr(again, f)), f
+    assert fresh.info["columns_computed"] == again.info["columns_computed"] > 0
+    run(50.0, dt=5e-4)
+    assert len(ttbi_rigid._FACTORS) == 2
+
+
+def test_car_body_recursion_without_numba_agrees(monkeypatch):
+    """The numpy loop of the car-body recursion (without numba) and the compiled one agree to
+    rounding."""
+    r, vt = passage("hslm-rough"), train("hslm")
+    a = car_body_points(r, vt).acc_ms2
+    monkeypatch.setattr(ttbi_kernels, "HAVE_NUMBA", False)
+    b = car_body_points(r, vt).acc_ms2
+    assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
