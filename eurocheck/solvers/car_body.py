@@ -20,7 +20,6 @@ __all__ = [
     "car_body_frequency_hz",
     "car_body_points",
     "car_body_response",
-    "linear_recursion",
     "max_or_nan",
 ]
 
@@ -122,12 +121,7 @@ def car_body_response(
         return None
     ab = np.asarray(bogie_acc_ms2, dtype=float).reshape(-1, b.size)
     n_t = ab.shape[0]
-    # bogie motion from its accelerations by the Newmark average-acceleration updates
-    # (v_{k+1} = v_k + dt/2 (a_k + a_{k+1}); u_{k+1} = u_k + dt v_k + dt²/4 (a_k + a_{k+1}))
-    da = ab[1:] + ab[:-1]
-    vb = np.vstack([np.zeros((1, b.size)), np.cumsum(0.5 * dt_s * da, axis=0)])
-    ub = np.vstack([np.zeros((1, b.size)), np.cumsum(dt_s * vb[:-1] + 0.25 * dt_s**2 * da, axis=0)])
-    p = -(ub @ m.K[np.ix_(c, b)].T + vb @ m.C[np.ix_(c, b)].T)
+    Kb, Cb = m.K[np.ix_(c, b)], m.C[np.ix_(c, b)]
     Mc, Cc, Kc = (x[np.ix_(c, c)] for x in (m.M, m.C, m.K))
     # Newmark average acceleration is the trapezoidal rule on x = (u, u̇):
     # x_{k+1} = x_k + dt/2 (ẋ_k + ẋ_{k+1}), ẋ = A x + B p, so x_{k+1} = T x_k + G (p_k + p_{k+1})
@@ -139,47 +133,80 @@ def car_body_response(
     lhs = np.eye(2 * nc) - 0.5 * dt_s * A
     T = np.linalg.solve(lhs, np.eye(2 * nc) + 0.5 * dt_s * A)
     G = np.linalg.solve(lhs, np.vstack([np.zeros((nc, nc)), 0.5 * dt_s * Minv]))
-    x = linear_recursion(T, (p[:-1] + p[1:]) @ G.T)
-    out = (p - x[:, nc:] @ Cc.T - x[:, :nc] @ Kc.T) @ Minv.T  # equilibrium: M ü = p − C u̇ − K u
+    if tk.HAVE_NUMBA:
+        # the same steps fused over time on the nonzeros of the matrices (the car bodies of a
+        # vehicle are uncoupled: T is block diagonal); the sums in another order
+        out = np.empty((n_t, nc))
+        mats = (Kb, Cb, G, T, Cc, Kc, Minv)
+        _car_body_numba(ab, dt_s, 0.5 * dt_s, 0.25 * dt_s**2, *(a for x in mats for a in csr(x)),
+                        out)  # fmt: skip
+    else:
+        # bogie motion from its accelerations by the Newmark average-acceleration updates
+        # (v_{k+1} = v_k + dt/2 (a_k + a_{k+1}); u_{k+1} = u_k + dt v_k + dt²/4 (a_k + a_{k+1}))
+        da = ab[1:] + ab[:-1]
+        vb = np.vstack([np.zeros((1, b.size)), np.cumsum(0.5 * dt_s * da, axis=0)])
+        ub = np.vstack(
+            [np.zeros((1, b.size)), np.cumsum(dt_s * vb[:-1] + 0.25 * dt_s**2 * da, axis=0)]
+        )
+        p = -(ub @ Kb.T + vb @ Cb.T)
+        Gq = (p[:-1] + p[1:]) @ G.T
+        x = np.zeros((n_t, 2 * nc))
+        state = np.zeros(2 * nc)
+        for k in range(1, n_t):
+            state = T @ state + Gq[k - 1]
+            x[k] = state
+        out = (p - x[:, nc:] @ Cc.T - x[:, :nc] @ Kc.T) @ Minv.T  # M ü = p − C u̇ − K u
     pitch = np.full((n_t, len(cars)), np.nan)
     for i, j in enumerate(pitched):
         pitch[:, cars.index(j)] = out[:, len(cars) + i]
     return out[:, : len(cars)], pitch
 
 
-def linear_recursion(T: np.ndarray, g: np.ndarray) -> np.ndarray:
-    """``x_0 = 0``, ``x_k = T x_{k-1} + g_{k-1}`` for k = 1..len(g): (len(g) + 1) × n.
-
-    With numba, a compiled loop over the nonzeros of ``T`` (the car bodies of a vehicle are
-    uncoupled, so ``T`` is block diagonal: a few entries per row); without, ``T @ x`` step by
-    step. The two agree to rounding (the sums are in another order)."""
-    n_t, n = g.shape[0] + 1, T.shape[0]
-    if tk.HAVE_NUMBA:
-        x = np.empty((n_t, n))
-        _recursion_numba(*csr(T), np.ascontiguousarray(g, dtype=float), x)
-        return x
-    x = np.zeros((n_t, n))
-    state = np.zeros(n)
-    for k in range(1, n_t):
-        state = T @ state + g[k - 1]
-        x[k] = state
-    return x
-
-
 if tk.HAVE_NUMBA:
     import numba
 
     @numba.njit(cache=True, nogil=True)
-    def _recursion_numba(tp, ti, td, g, x):  # pragma: no cover - compiled
-        n = x.shape[1]
-        for i in range(n):
-            x[0, i] = 0.0
-        for k in range(1, x.shape[0]):
-            for i in range(n):
-                s = 0.0
-                for q in range(tp[i], tp[i + 1]):
-                    s += td[q] * x[k - 1, ti[q]]
-                x[k, i] = s + g[k - 1, i]
+    def _csr_row(ip, ix, dv, i, x):  # pragma: no cover - compiled
+        s = 0.0
+        for q in range(ip[i], ip[i + 1]):
+            s += dv[q] * x[ix[q]]
+        return s
+
+    @numba.njit(cache=True, nogil=True)
+    def _car_body_numba(
+        ab, dt, c1, c2, kp, ki, kd, cp, ci, cd, gp, gi, gd, tp, ti, td, ccp, cci, ccd,
+        kcp, kci, kcd, mp, mi, md, out,
+    ):  # fmt: skip  # pragma: no cover - compiled
+        """``car_body_response`` step by step: the bogie motion (the updates of its cumulative
+        sums, in their order), the load p, the state x, the accelerations ``out``."""
+        nb = ab.shape[1]
+        nc = out.shape[1]
+        ub = np.zeros(nb)
+        vb = np.zeros(nb)
+        p_old = np.zeros(nc)
+        p = np.zeros(nc)
+        q = np.empty(nc)
+        x = np.zeros(2 * nc)
+        xn = np.empty(2 * nc)
+        for i in range(nc):
+            out[0, i] = 0.0
+        for k in range(1, ab.shape[0]):
+            for j in range(nb):
+                da = ab[k, j] + ab[k - 1, j]
+                ub[j] = ub[j] + (dt * vb[j] + c2 * da)
+                vb[j] = vb[j] + c1 * da
+            for i in range(nc):
+                p_old[i] = p[i]
+                p[i] = -(_csr_row(kp, ki, kd, i, ub) + _csr_row(cp, ci, cd, i, vb))
+                q[i] = p_old[i] + p[i]
+            for i in range(2 * nc):
+                xn[i] = _csr_row(tp, ti, td, i, x) + _csr_row(gp, gi, gd, i, q)
+            for i in range(2 * nc):
+                x[i] = xn[i]
+            for i in range(nc):
+                q[i] = p[i] - _csr_row(ccp, cci, ccd, i, x[nc:]) - _csr_row(kcp, kci, kcd, i, x)
+            for i in range(nc):
+                out[k, i] = _csr_row(mp, mi, md, i, q)
 
 
 def car_body_points(r: TTBIResult, vehicles: VehicleTrain) -> CarBodyPoints:

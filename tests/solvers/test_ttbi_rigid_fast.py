@@ -1,7 +1,8 @@
 """The rigid-contact passage without a track made cheaper with the same numbers: the kernel's
 wheel rows ``N_V`` taken by their nonzeros and the wheelsets off the deck skipped in the beam-side
-sums, the wheel path's shape functions evaluated only on the beam, the car-body recursion in a
-compiled loop, the wheels' EN 14363 indices filtered in one call.
+sums, the wheel path's shape functions evaluated only on the beam, the factorised track–bridge
+block kept for the next speeds, the car-body recovery in one compiled loop over time, the wheels'
+EN 14363 indices filtered in one call.
 
 The reference ``ttbi_rigid_reference.npz`` beside this file holds the histories the code gave
 before these changes (commit 986db8d; written by running this file as a script with that tree
@@ -150,7 +151,7 @@ def test_factor_is_computed_once_per_block_and_gives_the_same_passage(monkeypatc
 
 
 def test_car_body_recursion_without_numba_agrees(monkeypatch):
-    """The numpy loop of the car-body recursion (without numba) and the compiled one agree to
+    """The numpy path of the car-body recovery (without numba) and the compiled loop agree to
     rounding."""
     r, vt = passage("hslm-rough"), train("hslm")
     a = car_body_points(r, vt).acc_ms2
