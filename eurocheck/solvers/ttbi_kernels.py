@@ -441,8 +441,8 @@ def rigid_march(
     k0, k1, kb, on_b, dofs_b, N0_b, N1_b, N2_b, r_b, r1_b, r2_b,
     u, vel, acc,
     a0, a1, a2, a3, b2, b3, v, grav,
-    mvp, mvi, mvd, cvp, cvi, cvd, fVc, nvp, nvi, nvd, kp, cp, mw, fw, vperm, vep, vef, vev, vrd,
-    AVinvNVt, NVAinvNVt,
+    mvp, mvi, mvd, cvp, cvi, cvd, fVc, nvp, nvi, nvd, kp, cp, mw, fw, aip, aii, aid, AVinvNVt,
+    NVAinvNVt,
     Mp, Mi, Md, Cp, Ci, Cd,
     ep, ef, ev, rd,
     slot, free, nfree_in, store, rail, pos, node_of, node_dofs,
@@ -467,8 +467,6 @@ def rigid_march(
     yS = np.empty(nS)
     bS = np.empty(nS)
     yV = np.empty(nV)
-    bV = np.empty(nV)
-    yP = np.empty(nV)
     gw = np.empty((nw, 4))
     aw = np.empty(nw)
     hw = np.empty((nw, 4))
@@ -534,12 +532,9 @@ def rigid_march(
             for c in range(4):
                 gw[i, c] = ga * N0[i, c] + gb * N1[i, c] + gc * N2[i, c]
                 hw[i, c] = aw[i] * N0[i, c] - cp[i] * v * N1[i, c]
-        # yV = A_V⁻¹ b_V by the banded Cholesky factor of the reordered A_V
         for p in range(nV):
-            bV[p] = b[vperm[p]]
-        _band_solve(vep, vef, vev, vrd, bV, yP)
-        for p in range(nV):
-            yV[vperm[p]] = yP[p]
+            yV[p] = 0.0
+        _csr_matvec(aip, aii, aid, b, 0, yV, 0)
         _band_solve(ep, ef, ev, rd, b[nV:], yS)
         na = 0
         for i in range(nw):

@@ -14,8 +14,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from scipy import linalg
-from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from eurocheck.solvers import ttbi_kernels as tk
 from eurocheck.solvers.ttbi_system import (
@@ -102,7 +100,6 @@ class _RigidVehicle:
     fw: np.ndarray
     NV: np.ndarray
     fV_const: np.ndarray
-    AV: np.ndarray
     AVinv: np.ndarray
     AVinvNVt: np.ndarray
     NVAinvNVt: np.ndarray
@@ -175,7 +172,6 @@ def _rigid_vehicle(p: Passage, AS: sp.csc_matrix) -> _RigidVehicle:
         fw=tm.applied_loads_n,
         NV=tm.wheel_rows,
         fV_const=tm.gravity_n,
-        AV=AV,
         AVinv=AVinv,
         AVinvNVt=AVinvNVt,
         NVAinvNVt=tm.wheel_rows @ AVinvNVt,
@@ -259,23 +255,6 @@ def _rigid_march_numpy(p: Passage, rv: _RigidVehicle, f: TrackFactor, hist: Hist
         hist.record(k, p, nV, u, acc, Q)
 
 
-def _vehicle_factor(AV: np.ndarray):
-    """The vehicle block ``A_V`` for the kernel: its reverse Cuthill–McKee order and the upper
-    Cholesky factor of the reordered matrix by its envelope (the storage of the track–bridge
-    factor, ``_band_solve``), where the dense inverse made a full product every step (the
-    HSLM-A articulated set is one 82-DOF vehicle; its body–bogie chain is narrowly banded).
-    The factor has no fill outside the envelope of the reordered matrix."""
-    n = AV.shape[0]
-    perm = reverse_cuthill_mckee(sp.csr_matrix(AV), symmetric_mode=True).astype(np.int64)
-    Ap = AV[np.ix_(perm, perm)]
-    U = linalg.cholesky(Ap, lower=False) if n else np.zeros((0, 0))
-    first = np.argmax(Ap != 0, axis=0).astype(np.int64)  # the diagonal is nonzero
-    ptr = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(np.arange(n) - first, out=ptr[1:])
-    val = np.concatenate([U[first[j] : j, j] for j in range(n)] + [np.zeros(0)])
-    return perm, ptr, first, val, 1.0 / np.diag(U)
-
-
 def _rigid_march_kernel(p, rv: _RigidVehicle, f: TrackFactor, hist: Histories, u) -> None:
     """The time march of rigid contact in the fused numba kernel."""
     tm, nm = p.tm, p.nm
@@ -289,7 +268,7 @@ def _rigid_march_kernel(p, rv: _RigidVehicle, f: TrackFactor, hist: Histories, u
     head = (u, vel, acc, *nm.scalars, p.speed_ms, float(p.gravity_m_s2),
             *csr(tm.M), *csr(tm.C), c(rv.fV_const, dtype=float),
             *csr(rv.NV), c(rv.kp, dtype=float), c(rv.cp, dtype=float),
-            c(rv.mw, dtype=float), c(rv.fw, dtype=float), *_vehicle_factor(rv.AV),
+            c(rv.mw, dtype=float), c(rv.fw, dtype=float), *csr(rv.AVinv),
             c(rv.AVinvNVt).reshape(nV, nw), c(rv.NVAinvNVt).reshape(nw, nw), *Mc, *Cc)  # fmt: skip
     tail = (*Pc, hist.body_dofs.astype(np.int64), *hist.kernel_arrays)
     f.march(tk.rigid_march, p, nw, head, tail, stats, p.wheels.block)
