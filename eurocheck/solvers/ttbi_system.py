@@ -349,7 +349,7 @@ class WheelPath:
         # DOFs those of the end element it is clipped to (RunningBeam.shape), so on a bare
         # bridge, where most of a long train is off the deck, most of the work is skipped.
         ends = self.rail.shape(np.array([self.rail.start_m, self.rail.end_m]))[0]
-        dofs = np.where((xw < self.rail.start_m)[:, None], ends[0], ends[1])
+        dofs = ends.take((~(xw < self.rail.start_m)).astype(np.intp), axis=0)
         N0, N1, N2 = (np.zeros((xw.size, 4)) for _ in range(3))
         i_on = np.nonzero(on)[0]
         dofs[i_on], N0[i_on], N1[i_on], N2[i_on] = self.rail.shape(xw[i_on])

@@ -26,7 +26,9 @@ from eurocheck.solvers import ttbi_kernels
 from eurocheck.solvers.car_body import car_body_points
 from eurocheck.solvers.ttbi import solve_ttbi
 from eurocheck.solvers.ttbi_sweep import wheel_forces_n
+from eurocheck.solvers.ttbi_system import WheelPath
 from eurocheck.structure import Support, build_beam
+from eurocheck.track.system import RunningBeam
 from eurocheck.track.profiles import SplineProfile
 from eurocheck.trains.hslm_vehicles import hslm_a_vehicles
 from eurocheck.trains.vehicles import BogieVehicle, VehicleTrain
@@ -158,3 +160,25 @@ def test_car_body_recursion_without_numba_agrees(monkeypatch):
     monkeypatch.setattr(ttbi_kernels, "HAVE_NUMBA", False)
     b = car_body_points(r, vt).acc_ms2
     assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
+
+
+def test_wheel_path_block_is_the_shape_functions_of_every_wheel():
+    """The wheel path evaluates the shape functions only for the wheels on the beam; the block
+    is the running beam's shape functions of every wheel, zero off the beam, bit for bit (the
+    DOFs of a wheel off the beam those of the end element it is clipped to)."""
+    beam = RunningBeam(
+        np.array([0.0, 0.5, 1.2]), np.array([0.5, 0.7]), np.array([-1, 0, 1, 2, -1, 3])
+    )
+    x = np.array([-30.0, -1e-12, 0.0, 0.1, 0.5, 1.1, 1.2, 1.2 + 1e-12, 1.3, 40.0, np.nan])
+    wp = WheelPath(beam, x, np.array([0.0, 0.25]), None)
+    on, dofs, N0, N1, N2, r, r1, r2 = wp.block(0, x.size)
+    for w, off in enumerate((0.0, 0.25)):
+        xw = x - off
+        d, n0, n1, n2 = beam.shape(xw)
+        keep = beam.on_beam(xw)
+        assert np.array_equal(on[:, w], keep)
+        assert np.array_equal(dofs[:, w], d)
+        for got, want in ((N0, n0), (N1, n1), (N2, n2)):
+            assert np.array_equal(got[:, w], np.where(keep[:, None], want, 0.0))
+    assert not on[[0, 8, 9, 10], 0].any() and on[1:8, 0].all()
+    assert not (r.any() or r1.any() or r2.any())
