@@ -28,8 +28,8 @@ from eurocheck.solvers.ttbi import solve_ttbi
 from eurocheck.solvers.ttbi_sweep import wheel_forces_n
 from eurocheck.solvers.ttbi_system import WheelPath
 from eurocheck.structure import Support, build_beam
-from eurocheck.track.system import RunningBeam
 from eurocheck.track.profiles import SplineProfile
+from eurocheck.track.system import RunningBeam
 from eurocheck.trains.hslm_vehicles import hslm_a_vehicles
 from eurocheck.trains.vehicles import BogieVehicle, VehicleTrain
 
