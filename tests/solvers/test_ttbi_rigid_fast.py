@@ -26,7 +26,7 @@ from eurocheck.solvers import ttbi_kernels
 from eurocheck.solvers.car_body import car_body_points
 from eurocheck.solvers.ttbi import solve_ttbi
 from eurocheck.solvers.ttbi_sweep import wheel_forces_n
-from eurocheck.solvers.ttbi_system import WheelPath
+from eurocheck.solvers.ttbi_system import TrackFactor, WheelPath
 from eurocheck.structure import Support, build_beam
 from eurocheck.track.profiles import SplineProfile
 from eurocheck.track.system import RunningBeam
@@ -133,23 +133,29 @@ def test_wheel_force_indices_of_all_wheels_at_once_are_each_wheels():
 def test_factor_is_computed_once_per_block_and_gives_the_same_passage(monkeypatch):
     """The second speed of a train reuses the factorised track–bridge block of the first (same
     block, same time step), bit for bit the passage of a fresh factorisation; another time step
-    is another block."""
-    from eurocheck.solvers import ttbi_rigid
+    is another block. (Time steps no other test uses, so the first passage factorises.)"""
+    calls = []
+    of = TrackFactor.of.__func__
 
-    def run(v, dt=1e-3):
+    def counted(cls, S, nm):
+        calls.append(nm.a0)
+        return of(cls, S, nm)
+
+    monkeypatch.setattr(TrackFactor, "of", classmethod(counted))
+
+    def run(v, dt=1.1e-3):
         return solve_ttbi(BRIDGE, train("manchester"), v, bridge_damping_ratio=0.02, dt_s=dt)
 
-    monkeypatch.setattr(ttbi_rigid, "_FACTORS", {})
     fresh = run(50.0)
-    assert len(ttbi_rigid._FACTORS) == 1
+    assert len(calls) == 1
     run(60.0)
     again = run(50.0)
-    assert len(ttbi_rigid._FACTORS) == 1
+    assert len(calls) == 1
     for f in FIELDS:
         assert np.array_equal(getattr(fresh, f), getattr(again, f)), f
     assert fresh.info["columns_computed"] == again.info["columns_computed"] > 0
-    run(50.0, dt=5e-4)
-    assert len(ttbi_rigid._FACTORS) == 2
+    run(50.0, dt=0.9e-3)
+    assert len(calls) == 2
 
 
 def test_car_body_recursion_without_numba_agrees(monkeypatch):
