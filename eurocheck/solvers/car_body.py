@@ -188,8 +188,9 @@ if tk.HAVE_NUMBA:
         q = np.empty(nc)
         x = np.zeros(2 * nc)
         xn = np.empty(2 * nc)
-        for i in range(nc):
-            out[0, i] = 0.0
+        if ab.shape[0]:
+            for i in range(nc):
+                out[0, i] = 0.0
         for k in range(1, ab.shape[0]):
             for j in range(nb):
                 da = ab[k, j] + ab[k - 1, j]

@@ -23,7 +23,7 @@ import pytest
 
 from eurocheck.checks import en14363, load_ruleset
 from eurocheck.solvers import ttbi_kernels
-from eurocheck.solvers.car_body import car_body_points
+from eurocheck.solvers.car_body import car_body_points, car_body_response
 from eurocheck.solvers.ttbi import solve_ttbi
 from eurocheck.solvers.ttbi_sweep import wheel_forces_n
 from eurocheck.solvers.ttbi_system import TrackFactor, WheelPath
@@ -188,3 +188,15 @@ def test_wheel_path_block_is_the_shape_functions_of_every_wheel():
             assert np.array_equal(got[:, w], np.where(keep[:, None], want, 0.0))
     assert not on[[0, 8, 9, 10], 0].any() and on[1:8, 0].all()
     assert not (r.any() or r1.any() or r2.any())
+
+
+@pytest.mark.parametrize("numba_on", [True, False])
+def test_car_body_response_of_no_step_and_one_step(monkeypatch, numba_on):
+    """No sample gives empty histories, one sample the rest it starts from (both paths)."""
+    if not numba_on:
+        monkeypatch.setattr(ttbi_kernels, "HAVE_NUMBA", False)
+    mb = BogieVehicle.manchester_benchmark().multibody()
+    for n_t in (0, 1):
+        bounce, pitch = car_body_response(mb, np.zeros((n_t, 2)), 1e-3)
+        assert bounce.shape == pitch.shape == (n_t, 1)
+        assert not bounce.any() and not pitch.any()
