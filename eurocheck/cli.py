@@ -336,10 +336,19 @@ def _finish(status: int) -> NoReturn:
     sys.exit(status)
 
 
+#: BLAS/OpenMP thread counts the command sets when the user has not: one. The work is many small
+#: dense and banded solves (a 50-DOF banded factor took 0.26–0.43 s with OpenBLAS's default
+#: threads on a loaded 2-core machine against 4 ms on one), the time marches are single-threaded
+#: numba kernels, and the parallelism is ``--jobs`` (workers inherit the setting).
+BLAS_THREADS_ENV = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
 def entry() -> None:
     """The console script ``eurocheck`` (and ``python -m eurocheck.cli``)."""
     global _EXIT_WITHOUT_TEARDOWN
     _EXIT_WITHOUT_TEARDOWN = True
+    for var in BLAS_THREADS_ENV:  # before numpy is imported (the command imports it lazily)
+        os.environ.setdefault(var, "1")
     main()
 
 

@@ -143,7 +143,8 @@ LOADED_TRACK_MASS_KG = 2000.0
 #: Where the moment and shear extremes of an envelope row occur (as the moving-force rows).
 SECTION_LOCATION_COLUMNS = ("moment_max_location_m", "moment_min_location_m", "shear_location_m")
 
-WheelIndices = Callable[[np.ndarray, np.ndarray, float], dict[str, float]]
+#: ``f(t_s, Q_n (n_t × n wheels), Q0_n (n,))`` -> the EN 14363 indices of every wheel (arrays).
+WheelIndices = Callable[[np.ndarray, np.ndarray, np.ndarray], dict[str, np.ndarray]]
 
 
 def hertz_contact_frequency_hz(
@@ -747,8 +748,9 @@ def solve_ttbi_sweep(
         Track, contact, vehicle model, time step and profile.
     wheel_indices
         ``f(t_s, Q_n, Q0_n) -> dict`` with ``wheel_unloading_max``, ``wheel_force_max_n``,
-        ``contact_loss_count``, ``contact_loss_max_s``, ``contact_loss_total_s`` of one wheel
-        (EN 14363: :func:`eurocheck.checks.en14363.wheel_force_indices`).
+        ``contact_loss_count``, ``contact_loss_max_s``, ``contact_loss_total_s`` of every wheel
+        (``Q_n`` n_t × n, ``Q0_n`` (n,): arrays of n; EN 14363:
+        :func:`eurocheck.checks.en14363.wheel_force_indices`).
     jobs
         Worker processes over the passages; results are identical for any ``jobs``.
     progress

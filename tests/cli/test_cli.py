@@ -4,6 +4,7 @@ on error), init, schema, rules, --version and --help."""
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -214,3 +215,20 @@ def test_rules_listing_table_and_json():
 def test_rules_unknown_annex_exit_2():
     r = CliRunner().invoke(main, ["rules", "--annex", "no-such-annex"])
     assert r.exit_code == 2
+
+
+def test_the_command_runs_blas_on_one_thread_unless_told(monkeypatch):
+    """``eurocheck`` sets OPENBLAS/OMP/MKL_NUM_THREADS to 1 where the user has not set them
+    (many small banded solves: OpenBLAS's threads made a 4 ms factorisation 0.3 s on a loaded
+    machine; the parallelism is --jobs), and leaves a user's setting alone."""
+    from eurocheck import cli
+
+    seen = {}
+    monkeypatch.setattr(cli, "main", lambda: seen.update({v: os.environ.get(v) for v in
+                                                          cli.BLAS_THREADS_ENV}))  # fmt: skip
+    monkeypatch.setattr(cli, "_EXIT_WITHOUT_TEARDOWN", False)
+    for var in cli.BLAS_THREADS_ENV:
+        monkeypatch.delenv(var, raising=False)
+    monkeypatch.setenv("MKL_NUM_THREADS", "4")
+    cli.entry()
+    assert seen == {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "4"}
