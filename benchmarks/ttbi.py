@@ -4,7 +4,7 @@ Run::
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/ttbi.py [--repeat 3] [--quick] [--no-growth]
 
-Cases (dt = 1 ms):
+Cases (dt = 1 ms unless said):
 
 * ``ttb2d-manchester``: the TTB-2D validation case (tests/validation/test_ttbi_ttb2d.py):
   Manchester benchmark vehicle at 200 km/h over the 50.1 m bridge (E 35e9 Pa, I 51.3 m⁴,
@@ -15,6 +15,10 @@ Cases (dt = 1 ms):
   machine). The growth table runs its first n cars.
 * ``hslm-a1-slab-hertz``: HSLM-A1 (all vehicles) at 300 km/h over a 20 m simply supported
   bridge (EI 1.6211e10 N·m², 10 t/m, 1 %) on ``SlabTrack.paper_v()``, Hertz contact.
+* ``hslm-a1-deck-rigid``: a cell of ``examples/studies/additional-damping-vs-ttbi.yaml``:
+  HSLM-A1 at 250 km/h on a 10 m span (20 Hz; EI 1.6211e10 N·m², 10 t/m, ζ 1.7 % in its three
+  coupled modes), rigid contact, no track (the wheels on the deck, rigid ground off it),
+  dt = 1/(20 · 180 Hz) for the 180 Hz cut-off: about 21 500 steps of 144 DOFs.
 
 Every case runs in a fresh subprocess (so the peak resident set size is the case's own): one
 warm-up call (it loads the numba kernels from their cache, or compiles them on a fresh
@@ -110,6 +114,23 @@ def run_case(name: str, quick: bool, **kw):
             track=SlabTrack.paper_v(),
             contact="hertz",
             x_end_m=-20.0 if quick else None,
+        )
+    if name == "hslm-a1-deck-rigid":
+        from eurocheck.checks import load_ruleset
+        from eurocheck.structure import Support, build_beam
+        from eurocheck.trains.hslm_vehicles import hslm_a_vehicles
+
+        bridge = build_beam([10.0], [1.6211e10], [10000.0], [Support.pinned(), Support.pinned()],
+                            element_length_m=0.4)  # fmt: skip
+        return solve_ttbi(
+            bridge,
+            hslm_a_vehicles("A1", load_ruleset()),
+            250 / 3.6,
+            bridge_damping_ratio=0.017,
+            dt_s=kw.get("dt_s", 1 / (20 * 180.0)),
+            x_end_m=30.0 if quick else None,
+            bridge_damping="modal",
+            bridge_modes=3,
         )
     if name == "hslm-a1-slab-hertz-profiles":
         return _profiles_batch(kw.get("batch", 1), quick)
@@ -258,8 +279,8 @@ def main() -> None:
         )
 
     print(head)
-    cases = ["ttb2d-manchester"] if a.quick else [
-        "ttb2d-manchester", "ave-s103-8car", "hslm-a1-slab-hertz"
+    cases = ["ttb2d-manchester", "hslm-a1-deck-rigid"] if a.quick else [
+        "ttb2d-manchester", "ave-s103-8car", "hslm-a1-slab-hertz", "hslm-a1-deck-rigid"
     ]  # fmt: skip
     for name in cases:
         print(row(name, measure(name, repeat, a.quick)), flush=True)
