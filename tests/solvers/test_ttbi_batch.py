@@ -47,6 +47,17 @@ def close(x, y, rtol=1e-12):
     assert np.abs(x - y).max() <= rtol * max(np.abs(y).max(), 1e-300)
 
 
+def same_passage(b, a):
+    """Lane ``b`` of a batch is passage ``a`` marched alone: histories, contact loss, iterations."""
+    close(b.deck_disp_m, a.deck_disp_m)
+    close(b.deck_acc_ms2, a.deck_acc_ms2)
+    close(b.contact_force_n, a.contact_force_n)
+    close(b.body_acc_ms2, a.body_acc_ms2)
+    close(b.deck_moment_max_nm, a.deck_moment_max_nm)
+    assert np.array_equal(b.contact_loss_s, a.contact_loss_s)
+    assert b.info["contact_iterations_total"] == a.info["contact_iterations_total"]
+
+
 @pytest.mark.skipif(not ttbi_kernels.HAVE_NUMBA, reason="the batched march is a numba kernel")
 @pytest.mark.parametrize("track", [SlabTrack.paper_v(), BallastedTrack.zhai_2004()])
 def test_batch_equals_single_passages(track):
@@ -56,13 +67,7 @@ def test_batch_equals_single_passages(track):
     for prof, b in zip(PROFILES, batch, strict=True):
         a = solve_ttbi(BRIDGE, TRAIN, 70.0, profile=prof, track=track, **KW)
         assert a.info["batch_size"] == 1
-        close(b.deck_disp_m, a.deck_disp_m)
-        close(b.deck_acc_ms2, a.deck_acc_ms2)
-        close(b.contact_force_n, a.contact_force_n)
-        close(b.body_acc_ms2, a.body_acc_ms2)
-        close(b.deck_moment_max_nm, a.deck_moment_max_nm)
-        assert np.array_equal(b.contact_loss_s, a.contact_loss_s)
-        assert b.info["contact_iterations_total"] == a.info["contact_iterations_total"]
+        same_passage(b, a)
         lost = max(lost, float(a.contact_loss_s.max()))
     assert lost > 0  # the rough lane does lose contact: the per-lane contact sets are tested
     # the lanes differ (a batch that marched one lane three times would pass the rest)
@@ -86,12 +91,7 @@ def test_speeds_batch_equals_single_passages():
     for v, prof, x1, b in zip(speeds, profs, ends, batch, strict=True):
         a = solve_ttbi(BRIDGE, TRAIN, v, profile=prof, x_end_m=x1, **kw)
         assert b.t_s.size == a.t_s.size and b.info["speed_ms"] == v
-        close(b.deck_disp_m, a.deck_disp_m)
-        close(b.deck_acc_ms2, a.deck_acc_ms2)
-        close(b.contact_force_n, a.contact_force_n)
-        close(b.body_acc_ms2, a.body_acc_ms2)
-        assert np.array_equal(b.contact_loss_s, a.contact_loss_s)
-        assert b.info["contact_iterations_total"] == a.info["contact_iterations_total"]
+        same_passage(b, a)
     assert batch[3].contact_loss_s.max() > 0
     with pytest.raises(ValueError, match="one value per profile"):
         solve_ttbi_batch(BRIDGE, TRAIN, speeds[:2], profiles=profs, x_end_m=ends, **kw)
