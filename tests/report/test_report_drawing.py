@@ -63,10 +63,17 @@ def sigint_handler_name(_prefix: str) -> str:
 @FORK
 def test_a_drawing_worker_leaves_ctrl_c_to_the_command() -> None:
     """Ctrl-C reaches the whole process group: the workers ignore it, so the command stops
-    them and says "interrupted" once, without a traceback from every worker."""
-    jobs = [FigureJob("probe", sigint_handler_name, ("p",))] * 2
-    assert draw_figures(jobs, processes=2) == [str(signal.SIG_IGN)] * 2
-    assert signal.getsignal(signal.SIGINT) is not signal.SIG_IGN  # the command keeps its own
+    them and says "interrupted" once, without a traceback from every worker. The command's
+    own handler is Python's default one here, whatever this process inherited (a shell starts
+    background jobs with Ctrl-C ignored)."""
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        jobs = [FigureJob("probe", sigint_handler_name, ("p",))] * 2
+        assert draw_figures(jobs, processes=2) == [str(signal.SIG_IGN)] * 2
+        # the command keeps its own handler
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, before)
 
 
 def test_one_cpu_or_one_figure_draws_here(monkeypatch: pytest.MonkeyPatch) -> None:
