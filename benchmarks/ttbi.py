@@ -164,31 +164,24 @@ def _profiles_batch(batch: int, quick: bool, speeds: bool = False):
     v = 320 / 3.6
     x0 = -60.0 if quick else -359.0
     x1 = -20.0 if quick else 20.0 + train.length_m + 0.4 * v
+    track = SlabTrack.paper_v()
     if speeds:
         vs = [(320 - 10 * k) / 3.6 for k in range(batch)]
         ends = [x1 - 0.4 * (v - vk) if not quick else x1 for vk in vs]
-        c0 = time.process_time()
-        out = solve_ttbi_batch(bridge, train, vs, profiles=[None] * batch,
-                               bridge_damping_ratio=0.01, dt_s=1e-3, track=SlabTrack.paper_v(),
-                               contact="hertz", x_start_m=x0, x_end_m=ends,
-                               track_after_m=default_track_after_m(SlabTrack.paper_v(), 20.0,
-                                                                   max(ends)),
-                               bridge_damping="modal",
-                               bridge_modes=3)  # fmt: skip
-        res = out[0]
-        res.info["batch_cpu_s"] = time.process_time() - c0
-        return res
-    profiles = []
-    for k in range(batch):
-        real = synthesise(spectrum("german-low"), x0_m=x0 - train.length_m - 10.0,
-                          length_m=x1 - x0 + train.length_m + 20.0, wavelengths_m=(1.0, 150.0),
-                          seed=1, realisation=k, bands_m=bands_m, sigma_d1_m=1e-3)  # fmt: skip
-        profiles.append(SplineProfile(real.x_m, real.r_m))
+        profiles = [None] * batch
+    else:
+        vs, ends, profiles = [v] * batch, [x1] * batch, []
+        for k in range(batch):
+            real = synthesise(spectrum("german-low"), x0_m=x0 - train.length_m - 10.0,
+                              length_m=x1 - x0 + train.length_m + 20.0,
+                              wavelengths_m=(1.0, 150.0), seed=1, realisation=k, bands_m=bands_m,
+                              sigma_d1_m=1e-3)  # fmt: skip
+            profiles.append(SplineProfile(real.x_m, real.r_m))
     c0 = time.process_time()
-    out = solve_ttbi_batch(bridge, train, v, profiles=profiles, bridge_damping_ratio=0.01,
-                           dt_s=1e-3, track=SlabTrack.paper_v(), contact="hertz",
-                           x_start_m=x0, x_end_m=x1, bridge_damping="modal",
-                           bridge_modes=3)  # fmt: skip
+    out = solve_ttbi_batch(bridge, train, vs, profiles=profiles, bridge_damping_ratio=0.01,
+                           dt_s=1e-3, track=track, contact="hertz", x_start_m=x0, x_end_m=ends,
+                           track_after_m=default_track_after_m(track, 20.0, max(ends)),
+                           bridge_damping="modal", bridge_modes=3)  # fmt: skip
     res = out[0]
     res.info["batch_cpu_s"] = time.process_time() - c0
     return res

@@ -308,9 +308,15 @@ def passage_size(
         extra = EXTRA_TRACK_SLEEPERS * setup.track.sleeper_spacing_m
         track_m = (approach + train_len + extra) + L + (train_len + extra + run_out)
         dofs += math.ceil(track_m * _track_dofs_per_m(setup.track))
+    return PassageSize(travel, track_m, steps, dofs, _history_samples(steps, tm, n_points))
+
+
+def _history_samples(steps: int, tm, n_points: int) -> int:
+    """The history values a passage of ``steps`` steps records: at every step the deck points'
+    displacement and acceleration rows (displacement, moment, two shears), the contact forces
+    and the car bodies."""
     bodies = sum(int(np.size(d)) for d in tm.body_bounce_dofs)
-    samples = (steps + 1) * (8 * n_points + 2 * tm.n_wheels + bodies + 2)
-    return PassageSize(travel, track_m, steps, dofs, samples)
+    return (steps + 1) * (8 * n_points + 2 * tm.n_wheels + bodies + 2)
 
 
 def track_bridge_facts(
@@ -466,6 +472,19 @@ def batch_size_limit(samples_per_passage: float) -> int:
     return int(max(1, min(MAX_BATCH, MAX_BATCH_SAMPLES // max(samples_per_passage, 1.0))))
 
 
+def _batch_limit(trains, v_min: float, setup: TTBISetup, bridge_length_m: float, t_free: float,
+                 n_points: int) -> int:  # fmt: skip
+    """:func:`batch_size_limit` of a sweep: for its longest passage (the slowest speed, from the
+    start to :func:`passage_end_m`) of every train."""
+    x0 = -setup.approach_m if setup.track is not None else 0.0
+    limits = []
+    for _, vt in trains:
+        travel = passage_end_m(bridge_length_m, vt, v_min, t_free) - x0
+        steps = math.ceil(travel / (v_min * setup.dt_s))
+        limits.append(batch_size_limit(_history_samples(steps, vt.matrices(), n_points)))
+    return min(limits)
+
+
 def _batched(fn: Callable, tasks: list, per_train: int, jobs: int, args_of: Callable,
              max_size: int):  # fmt: skip
     """``fn`` over the batches of ``tasks`` (``(train, vehicles, speed, realisation,
@@ -583,15 +602,6 @@ def _section_columns(pts, m_max, m_min, v_abs, m_stat_max, m_stat_min) -> dict[s
         **dict(zip(SECTION_LOCATION_COLUMNS, (float(pts[i]) for i in (i_max, i_min, i_v)),
                    strict=True)),
     }  # fmt: skip
-
-
-def _reference_samples(vehicles: VehicleTrain, v: float, setup: TTBISetup,
-                       bridge_length_m: float, t_free: float) -> float:  # fmt: skip
-    """The history values a passage without the bridge records (contact forces, car bodies)."""
-    travel = passage_end_m(bridge_length_m, vehicles, v, t_free) + setup.approach_m
-    tm = vehicles.matrices()
-    bodies = sum(int(np.size(d)) for d in tm.body_bounce_dofs)
-    return (math.ceil(travel / (v * setup.dt_s)) + 1) * (2 * tm.n_wheels + bodies + 2)
 
 
 def _reference_passage(args: tuple) -> list[TTBIResult]:
@@ -786,8 +796,7 @@ def solve_ttbi_sweep(
         after = _track_after_m(setup, beam.length_m, vt, speeds, t_free)
         return beam, vt, vs, zeta, pts, setup, ps, t_free, after
 
-    limit = min(batch_size_limit(passage_size(beam, vt, speeds.min(), setup, pts.size).samples)
-                for _, vt in trains)  # fmt: skip
+    limit = _batch_limit(trains, float(speeds.min()), setup, beam.length_m, t_free, pts.size)
     results_iter = _batched(_passage, tasks, speeds.size * len(profiles), jobs, args_of, limit)
     rows: list[dict[str, Any]] = []
     # per row: down, up, |acc|, sagging, hogging, |shear| at every point
@@ -1004,9 +1013,7 @@ def solve_ttbi_reference_sweep(
         after = _track_after_m(setup, float(bridge_length_m), vt, speeds, t_free)
         return vt, vs, setup, float(bridge_length_m), freqs, ps, t_free, after
 
-    v_min = float(speeds.min())
-    limit = min(batch_size_limit(_reference_samples(vt, v_min, setup, float(bridge_length_m),
-                                                    t_free)) for _, vt in trains)  # fmt: skip
+    limit = _batch_limit(trains, float(speeds.min()), setup, float(bridge_length_m), t_free, 0)
     results = _batched(_reference_passage, tasks, speeds.size * len(setup.profiles()), jobs,
                        args_of, limit)  # fmt: skip
     for n, ((train, vt, v, k, _), r) in enumerate(zip(tasks, results, strict=True)):
