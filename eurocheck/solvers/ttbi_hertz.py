@@ -164,8 +164,9 @@ def _hertz_vehicle(p: Passage, hertz: HertzContact) -> _HertzVehicle:
 
 def _hertz_statics(ps: list[Passage], hv: _HertzVehicle):
     """Static equilibrium at the start of every passage of ``ps`` (the same system, train and
-    start, each with its speed and rail profile), every wheelset in contact, and the initial velocity and
-    acceleration; the stiffness is factorised once. Returns [(u, vel, acc, δ)] per passage."""
+    start, each with its speed and rail profile), every wheelset in contact, and the initial
+    velocity and acceleration; the stiffness is factorised once. Returns [(u, vel, acc, δ)] per
+    passage."""
     p0 = ps[0]
     S, tm = p0.S, p0.tm
     nV, nw = hv.n, tm.n_wheels
@@ -354,13 +355,17 @@ def _hertz_march_batch(ps: list[Passage], hv: _HertzVehicle, f: TrackFactor, his
     written in place."""
     p0 = ps[0]
     nV, nw, R = hv.n, hv.kc.size, len(ps)
-    reps: list[Passage] = []  # one passage per speed: the group's wheel path
+    # the groups: lanes of one speed and length have the same wheel path (the start and the
+    # time step are shared); reps holds each group's first passage
+    reps: list[Passage] = []
+    group_of: dict[tuple[float, int], int] = {}
     grp = np.empty(R, dtype=np.int64)
     for c, p in enumerate(ps):
-        hit = [i for i, q in enumerate(reps) if np.array_equal(q.x_front_m, p.x_front_m)]
-        if not hit:
+        key = (p.speed_ms, p.t_s.size)
+        if key not in group_of:
+            group_of[key] = len(reps)
             reps.append(p)
-        grp[c] = hit[0] if hit else len(reps) - 1
+        grp[c] = group_of[key]
     g_end = np.array([q.t_s.size for q in reps], dtype=np.int64)
     stats = np.zeros(3, dtype=np.int64)
 
