@@ -1,8 +1,8 @@
 """The TTBI model over a speed sweep: one passage per (train, speed[, rail profile]), reduced to
 one envelope row each (:data:`~eurocheck.response.ENVELOPE_COLUMNS`), plus the time histories of
 the governing case of every train. The speeds and rail profiles of one train are marched
-together (:func:`~eurocheck.solvers.ttbi.solve_ttbi_batch`, in :func:`batches` of at most
-:data:`MAX_BATCH`) on one system (the track modelled as far as the fastest passage needs);
+together (:func:`~eurocheck.solvers.ttbi.solve_ttbi_batch`, in the batches of
+:mod:`eurocheck.solvers.ttbi_batches`) on one system (the track modelled as far as the fastest passage needs);
 results are those of single passages on that system.
 
 How each column is filled
@@ -54,7 +54,6 @@ import dataclasses
 import functools
 import math
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -88,6 +87,7 @@ from eurocheck.solvers.ttbi import (
     solve_ttbi_batch,
     solve_ttbi_on_embankment_batch,
 )
+from eurocheck.solvers.ttbi_batches import batch_size_limit, batched
 from eurocheck.structure.beam import BeamModel
 from eurocheck.structure.influence import influence_lines
 from eurocheck.track.ballasted import BallastedTrack, build_ballasted_system
@@ -104,16 +104,12 @@ from eurocheck.trains.vehicles import WHEELS_PER_WHEELSET, VehicleTrain
 
 __all__ = [
     "DT_MAX_S",
-    "MAX_BATCH",
-    "MAX_BATCH_SAMPLES",
     "MAX_HISTORY_SAMPLES",
     "MAX_STEP_DOFS",
     "SECTION_LOCATION_COLUMNS",
     "STEPS_PER_PERIOD",
     "PassageSize",
     "TTBISetup",
-    "batch_size_limit",
-    "batches",
     "car_body_evaluation_text",
     "car_body_run_in_s",
     "deck_filter_text",
@@ -445,32 +441,6 @@ def passage_end_m(
 #: rail profiles (``smooth_alongside``).
 SMOOTH = "smooth"
 
-#: Most passages marched together (``solve_ttbi_batch``): the lanes share the substitutions'
-#: index work, so the time per passage falls with the batch up to about this size (measured:
-#: benchmarks/ttbi.py, the batch table).
-MAX_BATCH = 16
-#: Most history values the passages of one batch record together (``MAX_HISTORY_SAMPLES`` is
-#: one passage's limit): 0.8 GB of float64 per worker; batches of long passages are smaller.
-MAX_BATCH_SAMPLES = 1e8
-
-
-def batches(n_lanes: int, n_groups: int, jobs: int, max_size: int = MAX_BATCH) -> list[range]:
-    """How the ``n_lanes`` passages of each group (a train's speeds and rail profiles) are
-    split into batches marched together: as large as possible (at most ``max_size``), yet
-    with at least ``jobs`` batches in all when there are enough passages, so that every worker
-    is busy. The lanes are dealt to the batches in turn (lanes are ordered by speed, so every
-    batch gets slow and fast passages alike and the batches cost about the same)."""
-    per_group = max(1, math.ceil(jobs / max(n_groups, 1))) if jobs > 1 else 1
-    size = max(1, min(max_size, math.ceil(n_lanes / per_group)))
-    n_batches = math.ceil(n_lanes / size)
-    return [range(i, n_lanes, n_batches) for i in range(n_batches)]
-
-
-def batch_size_limit(samples_per_passage: float) -> int:
-    """Most passages of ``samples_per_passage`` recorded values in one batch:
-    :data:`MAX_BATCH`, fewer where their histories would pass :data:`MAX_BATCH_SAMPLES`."""
-    return int(max(1, min(MAX_BATCH, MAX_BATCH_SAMPLES // max(samples_per_passage, 1.0))))
-
 
 def _batch_limit(trains, v_min: float, setup: TTBISetup, bridge_length_m: float, t_free: float,
                  n_points: int) -> int:  # fmt: skip
@@ -483,29 +453,6 @@ def _batch_limit(trains, v_min: float, setup: TTBISetup, bridge_length_m: float,
         steps = math.ceil(travel / (v_min * setup.dt_s))
         limits.append(batch_size_limit(_history_samples(steps, vt.matrices(), n_points)))
     return min(limits)
-
-
-def _batched(fn: Callable, tasks: list, per_train: int, jobs: int, args_of: Callable,
-             max_size: int):  # fmt: skip
-    """``fn`` over the batches of ``tasks`` (``(train, vehicles, speed, realisation,
-    profile)``, ordered by train, speed, profile, ``per_train`` of each train; a batch is
-    (speed, profile) lanes of one train, at most ``max_size``, :func:`batches`),
-    ``args_of(vehicles, speeds, profiles)`` giving ``fn``'s argument for the batch's passages;
-    results yielded in the order of ``tasks``."""
-    n_trains = len(tasks) // per_train
-    batch_args, batch_tasks = [], []
-    for first in range(0, len(tasks), per_train):
-        for chunk in batches(per_train, n_trains, jobs, max_size):
-            lanes = [tasks[first + i] for i in chunk]
-            batch_args.append(args_of(lanes[0][1], [t[2] for t in lanes], [t[4] for t in lanes]))
-            batch_tasks.append([first + i for i in chunk])
-    done: dict[int, TTBIResult] = {}
-    upto = 0  # results are yielded in the order of tasks as soon as they are complete
-    for ix, results in zip(batch_tasks, _passages(fn, batch_args, jobs), strict=True):
-        done.update(zip(ix, results, strict=True))
-        while upto in done:
-            yield done.pop(upto)
-            upto += 1
 
 
 def _track_after_m(setup: TTBISetup, bridge_length_m: float, vehicles: VehicleTrain,
@@ -714,16 +661,6 @@ def _envelope_table(rows: list[dict[str, Any]]) -> pd.DataFrame:
     return env[list(ENVELOPE_COLUMNS) + [c for c in env.columns if c not in ENVELOPE_COLUMNS]]
 
 
-def _passages(fn: Callable, args: list, jobs: int):
-    """``map(fn, args)``, over ``jobs`` worker processes when there is more than one passage;
-    results in the order of ``args``."""
-    if jobs > 1 and len(args) > 1:
-        with ProcessPoolExecutor(max_workers=min(jobs, len(args))) as pool:
-            yield from pool.map(fn, args)
-    else:
-        yield from map(fn, args)
-
-
 def solve_ttbi_sweep(
     beam: BeamModel,
     modes: Modes,
@@ -797,7 +734,7 @@ def solve_ttbi_sweep(
         return beam, vt, vs, zeta, pts, setup, ps, t_free, after
 
     limit = _batch_limit(trains, float(speeds.min()), setup, beam.length_m, t_free, pts.size)
-    results_iter = _batched(_passage, tasks, speeds.size * len(profiles), jobs, args_of, limit)
+    results_iter = batched(_passage, tasks, speeds.size * len(profiles), jobs, args_of, limit)
     rows: list[dict[str, Any]] = []
     # per row: down, up, |acc|, sagging, hogging, |shear| at every point
     per_point: list[tuple[np.ndarray, ...]] = []
@@ -1014,7 +951,7 @@ def solve_ttbi_reference_sweep(
         return vt, vs, setup, float(bridge_length_m), freqs, ps, t_free, after
 
     limit = _batch_limit(trains, float(speeds.min()), setup, float(bridge_length_m), t_free, 0)
-    results = _batched(_reference_passage, tasks, speeds.size * len(setup.profiles()), jobs,
+    results = batched(_reference_passage, tasks, speeds.size * len(setup.profiles()), jobs,
                        args_of, limit)  # fmt: skip
     for n, ((train, vt, v, k, _), r) in enumerate(zip(tasks, results, strict=True)):
         vc = _vehicle_columns(r, vt, wheel_indices, setup)

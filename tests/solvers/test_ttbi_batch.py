@@ -119,7 +119,7 @@ def test_batch_without_kernels_runs_the_passages_one_by_one(monkeypatch):
 
 
 def test_sweep_batches_keep_every_worker_busy():
-    from eurocheck.solvers.ttbi_sweep import MAX_BATCH, batches
+    from eurocheck.solvers.ttbi_batches import MAX_BATCH, batches
 
     assert batches(8, 1, 1) == [range(0, 8)]  # one worker: one batch
     # two workers, one train: the lanes (ordered by speed) dealt in turn, slow and fast in each
@@ -136,7 +136,7 @@ def test_sweep_batches_keep_every_worker_busy():
 def test_batch_memory_is_bounded():
     """A batch's histories stay within MAX_BATCH_SAMPLES (0.8 GB): long passages (a slow
     speed, a long approach) are marched in smaller batches, down to one at a time."""
-    from eurocheck.solvers.ttbi_sweep import MAX_BATCH, MAX_BATCH_SAMPLES, batch_size_limit
+    from eurocheck.solvers.ttbi_batches import MAX_BATCH, MAX_BATCH_SAMPLES, batch_size_limit
 
     assert batch_size_limit(2.8e6) == MAX_BATCH  # the irregular example's passage: 16 lanes
     assert batch_size_limit(2e7) == 5
